@@ -1,0 +1,142 @@
+# vlib - volume graphics library.  Builds libvlib (static and shared, only
+# the API exported), the vlu utility library inside it, tools, examples,
+# tests and benchmarks.  Optional dependencies are detected; a build without
+# them works and says what it left out.
+cmake_minimum_required(VERSION 3.16)
+project(vlib VERSION 0.1.0 LANGUAGES C CXX)
+
+include(GNUInstallDirs)
+include(CTest)
+
+option(VLIB_WERROR "Treat warnings as errors" OFF)
+option(VLIB_ASAN "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VLIB_TSAN "Build with ThreadSanitizer" OFF)
+option(VLIB_EXAMPLES "Build the examples" ON)
+option(VLIB_TOOLS "Build the tools" ON)
+option(VLIB_BENCH "Build the benchmarks" ON)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+set(VLIB_WARNINGS -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
+if(VLIB_WERROR)
+  list(APPEND VLIB_WARNINGS -Werror)
+endif()
+if(VLIB_ASAN)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(VLIB_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(PkgConfig)
+find_library(M_LIB m)
+
+# ---- optional dependencies --------------------------------------------------
+set(VLIB_HAVE_STB OFF)
+if(PkgConfig_FOUND)
+  pkg_check_modules(STB IMPORTED_TARGET stb)
+  if(STB_FOUND)
+    set(VLIB_HAVE_STB ON)
+  endif()
+endif()
+if(NOT VLIB_HAVE_STB)
+  message(STATUS "vlib: stb not found (libstb-dev): images other than PPM/PGM are left out")
+endif()
+
+# ---- the library -------------------------------------------------------------
+file(GLOB_RECURSE VLIB_SOURCES CONFIGURE_DEPENDS src/*.c vlu/*.c)
+add_library(vlib_objects OBJECT ${VLIB_SOURCES})
+target_compile_options(vlib_objects PRIVATE ${VLIB_WARNINGS})
+set_target_properties(vlib_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
+  C_VISIBILITY_PRESET hidden)
+target_include_directories(vlib_objects PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(vlib_objects PRIVATE _POSIX_C_SOURCE=200809L)
+if(VLIB_HAVE_STB)
+  target_compile_definitions(vlib_objects PRIVATE VLIB_HAVE_STB=1)
+  target_include_directories(vlib_objects PRIVATE ${STB_INCLUDE_DIRS})
+endif()
+
+set(VLIB_LINK Threads::Threads)
+if(M_LIB)
+  list(APPEND VLIB_LINK ${M_LIB})
+endif()
+if(VLIB_HAVE_STB)
+  list(APPEND VLIB_LINK PkgConfig::STB)
+endif()
+
+add_library(vlib_static STATIC $<TARGET_OBJECTS:vlib_objects>)
+add_library(vlib_shared SHARED $<TARGET_OBJECTS:vlib_objects>)
+foreach(t vlib_static vlib_shared)
+  set_target_properties(${t} PROPERTIES OUTPUT_NAME vlib)
+  target_include_directories(${t} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${t} PRIVATE ${VLIB_LINK})
+endforeach()
+target_link_libraries(vlib_static INTERFACE ${VLIB_LINK})
+# every symbol the library uses must be defined in it
+target_link_options(vlib_shared PRIVATE -Wl,--no-undefined)
+set_target_properties(vlib_shared PROPERTIES VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR})
+# internal tests link the static library and reach the module headers
+add_library(vlib_internal INTERFACE)
+target_link_libraries(vlib_internal INTERFACE vlib_static)
+target_include_directories(vlib_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+
+# ---- install -----------------------------------------------------------------
+install(FILES include/vlib.h include/vlu.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS vlib_static vlib_shared EXPORT vlibTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT vlibTargets NAMESPACE vlib:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vlib)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/vlibConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/vlibConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vlib)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vlibConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vlibConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/vlibConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vlib)
+set(VLIB_PC_PRIVATE "-lpthread -lm")
+set(VLIB_PC_REQUIRES_PRIVATE "")
+if(VLIB_HAVE_STB)
+  set(VLIB_PC_REQUIRES_PRIVATE "stb")
+endif()
+configure_file(cmake/vlib.pc.in ${CMAKE_CURRENT_BINARY_DIR}/vlib.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vlib.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# ---- programs ------------------------------------------------------------------
+# Each program is one .c file; examples are examples/<group>/<group>_<name>.c.
+function(vlib_program dir)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${dir}/*.c)
+  foreach(src ${srcs})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_compile_options(${name} PRIVATE ${VLIB_WARNINGS})
+    target_link_libraries(${name} PRIVATE vlib_internal)
+  endforeach()
+endfunction()
+if(VLIB_TOOLS)
+  vlib_program(tools)
+endif()
+if(VLIB_EXAMPLES)
+  vlib_program(examples)
+endif()
+if(VLIB_BENCH)
+  vlib_program(bench)
+endif()
+
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,372 @@
+/*
+ * eval.c - running an object's program at a sample (API.md semantics 2-4,
+ * and the deformation chain of vlFreeForm, vlBoundary and vlSTF).
+ *
+ * A sample starts with every field 0 and no normal.  The ops of the plan
+ * run in program order on it; a field function runs at its place with the
+ * sample as the thread's current sample, so the commands it calls act on
+ * it at once (vlp_exec, the same code as the recorded ops).  Re-evaluation
+ * (vlTile, central-difference normals, children, vlProject) uses a fresh
+ * sample on the C stack running a prefix of the program: nothing is
+ * allocated.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "api/api.h"
+#include "model/eval.h"
+#include "model/plan.h"
+
+static int inside(const double p[3], const double lo[3], const double hi[3])
+{
+    const double eps = 1e-9;
+    return p[0] >= lo[0] - eps && p[0] <= hi[0] + eps && p[1] >= lo[1] - eps &&
+           p[1] <= hi[1] + eps && p[2] >= lo[2] - eps && p[2] <= hi[2] + eps;
+}
+
+/* Run a user callback as `place` for sample s: the thread's current sample
+ * and place are set around it, and the thread's error flag is kept, so a
+ * callback's commands never change the flag its caller sees. */
+#define VLP_CALLBACK(place_, s_, call)                                          \
+    do {                                                                        \
+        vla_thread saved_ = vla_tls;                                            \
+        vla_tls.place = (place_);                                               \
+        vla_tls.sample = (s_);                                                  \
+        call;                                                                   \
+        vla_tls = saved_;                                                       \
+    } while (0)
+
+static void boundary_box(const vls_object *o, double lo[3], double hi[3])
+{
+    for (int a = 0; a < 3; a++) {
+        lo[a] = 0.5 - 0.5 * o->boundary[a];
+        hi[a] = 0.5 + 0.5 * o->boundary[a];
+    }
+}
+
+/* q (object space) -> p (program point): the free-form deformations
+ * undone, last first, then the spatial transfer functions in order.
+ * 0 when the point leaves the boundary (an empty sample). */
+static int deform(const vls_object *o, const double q[3], double p[3], vlp_sample *s)
+{
+    double lo[3], hi[3];
+    vl_v3_copy(p, q);
+    for (int i = o->n_ffd - 1; i >= 0; i--)
+        if (!vlp_ffd_invert(&o->ffd[i], p, p))
+            return 0;
+    boundary_box(o, lo, hi);
+    if (!inside(p, lo, hi))
+        return 0;
+    for (int i = 0; i < o->n_stf; i++) {
+        vlvector pt = {p[0], p[1], p[2]};
+        VLP_CALLBACK(VLA_STF, s, o->stf[i].f(pt, o->stf[i].misc));
+        vl_v3_copy(p, pt);
+    }
+    /* API.md vlSTF: a point outside the boundary -> empty sample */
+    return inside(p, lo, hi);
+}
+
+static void sample_init(vlp_sample *s, const vls_object *o)
+{
+    s->obj = o;
+    memset(s->f, 0, sizeof s->f);
+    vl_v3_set(s->n, 0, 0, 0);
+    s->fsrc = NULL;
+    s->empty = 0;
+    s->secondary = 0;
+    s->pc = 0;
+    s->allowed = 0;
+    s->filter = o->set.filter;
+    s->kid_valid = 0;
+}
+
+/* Place s at world point x: q and p; 0 for an empty sample. */
+static int locate(vlp_sample *s, const vls_object *o, const double x[3])
+{
+    sample_init(s, o);
+    vl_v3_copy(s->x, x);
+    vl_mat_point(s->q, &o->inv, x);
+    if (!inside(s->q, o->dlo, o->dhi) || !deform(o, s->q, s->p, s)) {
+        s->empty = 1;
+        return 0;
+    }
+    return 1;
+}
+
+static void run_plan(vlp_sample *s, int end, const vlp_plan_bits *plan)
+{
+    const vls_object *o = s->obj;
+    for (int i = 0; i < end; i++)
+        if (vlp_plan_has(plan, i)) {
+            s->pc = i;
+            vlp_exec(s, &o->ops[i]);
+        }
+}
+
+static void run(vlp_sample *s, int end, int need)
+{
+    vlp_plan_bits plan;
+    vlp_plan(s->obj, end, need, &plan);
+    run_plan(s, end, &plan);
+}
+
+static void restart(vlp_sample *s)
+{
+    memset(s->f, 0, sizeof s->f);
+    vl_v3_set(s->n, 0, 0, 0);
+    s->fsrc = NULL;
+}
+
+int vlp_eval_world(vlp_sample *s, const vls_object *o, const double x[3], int need)
+{
+    if (!locate(s, o, x))
+        return 0;
+    if (need == VL_O && o->an)
+        run_plan(s, o->n_ops, &o->an->first);
+    else
+        run(s, o->n_ops, need);
+    return 1;
+}
+
+void vlp_eval_more(vlp_sample *s, int had, int need)
+{
+    const vls_object *o = s->obj;
+    if (s->empty)
+        return;
+    if (had == VL_O && need == (VLS_ALLFIELDS | VLS_NORMAL) && o->an && o->an->cont) {
+        for (int i = 0; i < o->n_ops; i++)
+            if (vlp_plan_has(&o->an->rest, i) && !vlp_plan_has(&o->an->first, i)) {
+                s->pc = i;
+                vlp_exec(s, &o->ops[i]);
+            }
+        return;
+    }
+    restart(s);
+    run(s, o->n_ops, need | had);
+}
+
+/* A program prefix [0, end) evaluated for `need` at world point x, as a
+ * secondary sample of s's object. */
+static void prefix_at(vlp_sample *t, const vlp_sample *s, const double x[3], int end, int need)
+{
+    if (locate(t, s->obj, x)) {
+        t->secondary = 1;
+        run(t, end, need);
+    }
+}
+
+/* ---- the ops ------------------------------------------------------------- */
+
+static void set_fields(vlp_sample *s, int fields, double v, const vlp_op *src)
+{
+    for (int i = 0; i < VLS_NFIELDS; i++)
+        if (fields & (1 << i))
+            s->f[i] = v;
+    if (fields & VL_F)
+        s->fsrc = src;
+}
+
+/* frac for vlTile, with the periods closed at the top: a positive whole
+ * x maps to 1, so tiling by 1 leaves the domain [0,1] as it is. */
+static double tile_frac(double x)
+{
+    double f = x - floor(x);
+    return f == 0 && x > 0 ? 1 : f;
+}
+
+static void exec_tile(vlp_sample *s, const vlp_op *op)
+{
+    vlp_sample t;
+    double pt[3], x[3];
+    for (int a = 0; a < 3; a++)
+        pt[a] = tile_frac(s->p[a] * op->t[a]);
+    vl_mat_point(x, &s->obj->m, pt);
+    /* the fields as defined so far, at the tiled point: the prefix before
+     * this op (in a field function, before the function) */
+    sample_init(&t, s->obj);
+    vl_v3_copy(t.x, x);
+    vl_v3_copy(t.q, pt);
+    vl_v3_copy(t.p, pt);
+    t.secondary = s->secondary;
+    run(&t, s->pc, op->fields);
+    for (int i = 0; i < VLS_NFIELDS; i++)
+        if (op->fields & (1 << i))
+            s->f[i] = t.f[i];
+    if (op->fields & VL_F)
+        s->fsrc = NULL;   /* a tiled dataset's gradient is not the dataset's */
+}
+
+static void exec_estimate(vlp_sample *s)
+{
+    const vls_object *o = s->obj;
+    if (s->secondary) {
+        vl_v3_set(s->n, 0, 0, 0);   /* API.md vlEstimateNormal: a secondary sample never estimates */
+        return;
+    }
+    if ((o->set.toggles & VL_DATASETNORMALS) && s->fsrc && !o->n_stf && !o->n_ffd) {
+        /* the dataset's own gradient through its filter, in the unit domain,
+         * taken to world space by the inverse transpose: N = -M^-T grad */
+        const vlp_op *d = s->fsrc;
+        double g[3];
+        vld_gradient(d->ds, &d->filter, s->p, g);
+        if (d->normalise && d->ds->max > d->ds->min)
+            vl_v3_scale(g, g, (d->ds->nmax - d->ds->nmin) / (d->ds->max - d->ds->min));
+        vl_mat_dir_t(s->n, &o->inv, g);
+        vl_v3_scale(s->n, s->n, -1);
+        return;
+    }
+    /* central differences in world space with the neighbourhood offsets,
+     * re-running the program up to this op (vlDataset's gradient is not
+     * used with deformations: the chain rule through a user STF is unknown) */
+    for (int a = 0; a < 3; a++) {
+        vlp_sample t;
+        double xp[3], xm[3], fp, fm;
+        vl_v3_copy(xp, s->x);
+        vl_v3_copy(xm, s->x);
+        xp[a] += o->set.nbhd[a];
+        xm[a] -= o->set.nbhd[a];
+        prefix_at(&t, s, xp, s->pc, VL_F);
+        fp = t.empty ? 0 : t.f[9];
+        prefix_at(&t, s, xm, s->pc, VL_F);
+        fm = t.empty ? 0 : t.f[9];
+        s->n[a] = -(fp - fm) / (2 * o->set.nbhd[a]);
+    }
+}
+
+void vlp_exec(vlp_sample *s, const vlp_op *op)
+{
+    switch (op->kind) {
+    case VLP_SET:
+        set_fields(s, op->fields, op->c, NULL);
+        break;
+    case VLP_DATASET: {
+        double v = vld_sample(op->ds, &op->filter, s->p);
+        set_fields(s, op->fields, op->normalise ? vld_normalise(op->ds, v) : v, op);
+        break;
+    }
+    case VLP_MAP:
+        set_fields(s, op->fields, vlp_map_value(op->map, op->j, s->f[op->src]), NULL);
+        break;
+    case VLP_LATHE:
+        set_fields(s, op->fields, vlp_lathe_value(op, s->p), NULL);
+        break;
+    case VLP_SWEEP:
+        set_fields(s, op->fields, vlp_sweep_value(op, s->p), NULL);
+        break;
+    case VLP_TEXTURE:
+        set_fields(s, op->fields, vlp_texture_value(op, s->p), NULL);
+        break;
+    case VLP_TILE:
+        exec_tile(s, op);
+        break;
+    case VLP_FUNCTION: {
+        vlvector p = {s->p[0], s->p[1], s->p[2]};   /* a copy: API.md vlFunction */
+        int allowed = s->allowed;
+        vld_filter filter = s->filter;
+        s->allowed = op->fields;
+        s->filter = op->filter;
+        VLP_CALLBACK(VLA_FIELDFN, s, op->fn(p, op->misc));
+        s->allowed = allowed;
+        s->filter = filter;
+        break;
+    }
+    case VLP_ESTIMATE_NORMAL:
+        exec_estimate(s);
+        break;
+    case VLP_NORMAL: {
+        vlvector p = {s->p[0], s->p[1], s->p[2]};   /* changes to p are discarded */
+        VLP_CALLBACK(VLA_NORMALFN, s, op->nfn(s->n, p, op->misc));
+        break;
+    }
+    case VLP_FLIP_NORMAL:
+        vl_v3_scale(s->n, s->n, -1);
+        break;
+    }
+}
+
+/* ---- children, projection, fields at a point ---------------------------- */
+
+const vlp_child *vlp_child_eval(vlp_sample *s, int i, int need)
+{
+    static _Thread_local vlp_child spare;   /* children past the cache */
+    vlp_child *k = i < VLP_KIDCACHE ? &s->kids[i] : &spare;
+    if (i < VLP_KIDCACHE && !(s->kid_valid & (1u << i))) {
+        k->done = 0;
+        s->kid_valid |= 1u << i;
+    } else if (i >= VLP_KIDCACHE) {
+        k->done = 0;
+    }
+    if ((k->done & need) == need)
+        return k;
+    vlp_sample c;
+    need |= k->done;
+    k->empty = !vlp_eval_world(&c, s->obj->children[i], s->x, need);
+    memcpy(k->f, c.f, sizeof k->f);
+    vl_v3_copy(k->n, c.n);
+    k->done = need;
+    return k;
+}
+
+int vlp_project(vlp_sample *s, double p[3])
+{
+    const vls_object *o = s->obj;
+    double dir[3], t1 = 0;
+    int need = 0;
+    vl_v3_scale(dir, s->n, -1);
+    if (vl_v3_normalize(dir) == 0 || o->n_surf == 0)
+        return 0;
+    for (int i = 0; i < o->n_surf; i++)
+        need |= 1 << o->surf[i].field;
+    /* how far the march may go: across the object's world box */
+    for (int a = 0; a < 3; a++)
+        t1 += (o->hi[a] - o->lo[a]) * (o->hi[a] - o->lo[a]);
+    t1 = sqrt(t1);
+    double h = o->set.step > 0 ? o->set.step : 1;
+    double prev[VLS_NFIELDS], x[3];
+    vlp_sample t;
+    prefix_at(&t, s, s->x, s->pc, need);
+    memcpy(prev, t.f, sizeof prev);
+    for (double d = h; d <= t1 + h; d += h) {
+        vl_v3_madd(x, s->x, dir, d);
+        prefix_at(&t, s, x, s->pc, need);
+        if (t.empty)
+            continue;
+        for (int i = 0; i < o->n_surf; i++) {
+            int f = o->surf[i].field;
+            double tau = o->surf[i].tau;
+            if ((prev[f] - tau) * (t.f[f] - tau) > 0 && t.f[f] != tau)
+                continue;
+            /* bracketed in [d - h, d]: bisect */
+            double lo = d - h, hi = d, glo = prev[f] - tau;
+            for (int it = 0; it < 40; it++) {
+                double mid = 0.5 * (lo + hi);
+                vl_v3_madd(x, s->x, dir, mid);
+                prefix_at(&t, s, x, s->pc, need);
+                double g = (t.empty ? 0 : t.f[f]) - tau;
+                if ((g > 0) == (glo > 0) && g != 0) {
+                    lo = mid;
+                    glo = g;
+                } else {
+                    hi = mid;
+                }
+            }
+            vl_v3_madd(x, s->x, dir, hi);
+            prefix_at(&t, s, x, s->pc, need);
+            vl_v3_copy(p, t.p);
+            return 1;
+        }
+        memcpy(prev, t.f, sizeof prev);
+    }
+    return 0;
+}
+
+double vlp_field_at(const vls_object *o, const double p[3], int idx)
+{
+    vlp_sample t;
+    sample_init(&t, o);
+    vl_v3_copy(t.p, p);
+    vl_v3_copy(t.q, p);
+    vl_mat_point(t.x, &o->m, p);
+    run(&t, o->n_ops, 1 << idx);
+    return t.f[idx];
+}

@@ -1,0 +1,17 @@
+/*
+ * render.h - the renderer (prefix vlr_): discrete volume ray tracing of a
+ * prepared scene (API.md semantics 5-8, 10, 11) into its image file.
+ */
+#ifndef VLR_RENDER_H
+#define VLR_RENDER_H
+
+#include "model/scene.h"
+#include "io/io.h"
+
+/* Render scene s (vls_prepare done) and write its image atomically.
+ * Called on the user's thread by the scene's vlEnd; runs the workers.
+ * Returns ERR_OK, ERR_FILEERROR (write failed; no partial file) or
+ * ERR_INSUFFICIENTMEMORY, with a reason in why. */
+vlenum vlr_render(const vls_scene *s, char why[VLI_WHY]);
+
+#endif

@@ -1,0 +1,72 @@
+/*
+ * util.h - what every module shares: allocation (one wrapper, with a test
+ * hook that fails the N-th allocation), vectors and affine matrices.
+ * Prefix vl_.  Thread-safe.
+ */
+#ifndef VL_UTIL_H
+#define VL_UTIL_H
+
+#include <stddef.h>
+#include "vlib.h"
+
+/* ---- allocation ----------------------------------------------------------
+ * Every allocation of the library goes through these.  They return NULL on
+ * failure (the caller reports ERR_INSUFFICIENTMEMORY); vl_alloc_fail_at(n)
+ * makes the n-th allocation from now on fail (0: never), for fault tests. */
+void *vl_malloc(size_t size);
+void *vl_calloc(size_t count, size_t size);
+void *vl_realloc(void *ptr, size_t size);
+void vl_free(void *ptr);
+char *vl_strdup(const char *s);
+void vl_alloc_fail_at(long n);
+long vl_alloc_count(void);         /* allocations made so far (tests) */
+/* count * size without overflow: 0 and *out untouched when it overflows */
+int vl_mul_size(size_t a, size_t b, size_t *out);
+
+/* Grow a dynamic array *items of *n elements (capacity *cap) by one slot;
+ * returns the new slot (zeroed) or NULL when memory runs out. */
+void *vl_array_push(void **items, int *n, int *cap, size_t size);
+#define VL_PUSH(arr, n, cap) vl_array_push((void **)&(arr), &(n), &(cap), sizeof *(arr))
+
+/* ---- vectors ------------------------------------------------------------ */
+static inline void vl_v3_set(double r[3], double x, double y, double z) { r[0] = x; r[1] = y; r[2] = z; }
+static inline void vl_v3_copy(double r[3], const double a[3]) { r[0] = a[0]; r[1] = a[1]; r[2] = a[2]; }
+static inline double vl_v3_dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static inline void vl_v3_sub(double r[3], const double a[3], const double b[3]) { r[0] = a[0] - b[0]; r[1] = a[1] - b[1]; r[2] = a[2] - b[2]; }
+static inline void vl_v3_add(double r[3], const double a[3], const double b[3]) { r[0] = a[0] + b[0]; r[1] = a[1] + b[1]; r[2] = a[2] + b[2]; }
+static inline void vl_v3_scale(double r[3], const double a[3], double s) { r[0] = a[0] * s; r[1] = a[1] * s; r[2] = a[2] * s; }
+static inline void vl_v3_madd(double r[3], const double a[3], const double b[3], double s) { r[0] = a[0] + b[0] * s; r[1] = a[1] + b[1] * s; r[2] = a[2] + b[2] * s; }
+void vl_v3_cross(double r[3], const double a[3], const double b[3]);
+double vl_v3_len(const double a[3]);
+/* normalise a in place; returns its former length (0: left as it was) */
+double vl_v3_normalize(double a[3]);
+
+/* ---- affine matrices (row-major 4x4, column vectors: p' = M p) ---------- */
+typedef struct vl_mat4 { double m[4][4]; } vl_mat4;
+
+void vl_mat_identity(vl_mat4 *r);
+void vl_mat_mul(vl_mat4 *r, const vl_mat4 *a, const vl_mat4 *b); /* r = a b */
+int vl_mat_invert(vl_mat4 *r, const vl_mat4 *a);                 /* 0: singular */
+void vl_mat_point(double r[3], const vl_mat4 *a, const double p[3]);
+void vl_mat_dir(double r[3], const vl_mat4 *a, const double d[3]);
+/* r = transpose of the upper 3x3 of a, applied to d (normals through M^-1) */
+void vl_mat_dir_t(double r[3], const vl_mat4 *a, const double d[3]);
+void vl_mat_scale(vl_mat4 *r, double x, double y, double z);
+void vl_mat_translate(vl_mat4 *r, double x, double y, double z);
+void vl_mat_rotate(vl_mat4 *r, int axis, double degrees);  /* axis 0 x, 1 y, 2 z */
+/* box [lo,hi] through a, bounded again: the world box of a transformed box */
+void vl_mat_box(double lo_out[3], double hi_out[3], const vl_mat4 *a,
+                const double lo[3], const double hi[3]);
+
+/* ---- threads ------------------------------------------------------------ */
+/* Worker threads to use: VL_THREADS if set (>= 1), else the online cores. */
+int vl_thread_count(void);
+/* Run fn(ctx, item, worker) for item 0..n-1 on up to `threads` threads
+ * (the calling thread is worker 0); items are handed out in order through
+ * an atomic counter.  Returns 0 if no thread could be started (then it ran
+ * everything on the calling thread). */
+int vl_parallel_for(int n, int threads, void (*fn)(void *ctx, int item, int worker), void *ctx);
+
+static inline double vl_clamp(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
+
+#endif
