@@ -112,7 +112,7 @@ VL_API void vlMapping(vlint id, vlenum type, vlint k, vlint n, vlfloat *data)
     vls_mapping *m;
     vlenum err = vlp_mapping_make(type, k, n, data, &m);
     if (err == ERR_BADPARAMS)
-        VLA_FAIL(vlMapping, err, "two records share an input value (or one is NaN)");
+        VLA_FAIL(vlMapping, err, "two records share an input value, or one is not finite");
     if (err != ERR_OK)
         VLA_FAIL(vlMapping, err, "no memory for the mapping");
     if (!vls_res_add(vla_res_here(), VLS_MAPPING, id, m)) {

@@ -39,6 +39,8 @@ typedef struct vls_trajectory {
     double *data;
     void (*scale)(vlfloat s[2], vlfloat t);
     void (*up)(vlvector u, vlfloat t);
+    int n_tab;                        /* samples in tab (0: lines and circles) */
+    double *tab;                      /* search table (sweep.c), inside data's block */
 } vls_trajectory;
 
 enum { VLS_DATASET, VLS_MAPPING, VLS_TRAJECTORY, VLS_NRES };
