@@ -1,0 +1,61 @@
+# vlib - the two commands of the README, and the benchmark.
+#   make run    build, then render the demo scenes into out/
+#   make check  build with warnings as errors, then run every test
+#   make bench  build, then measure vlib against its peers (bench/)
+# Each installs the Debian packages it needs when they are missing (as root;
+# otherwise it prints the apt-get command) and configures CMake on first use.
+
+BUILD   ?= build
+OUT     ?= out
+JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
+WERROR  ?= ON
+
+DEBS_BUILD = cmake make gcc g++ pkg-config libstb-dev libcmocka-dev
+DEBS_BENCH = python3 python3-numpy
+
+.PHONY: all build run check bench deps deps-bench clean
+
+all: build
+
+# Install the Debian packages named in $(1) that are missing.
+define need_debs
+	@missing=""; for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "installing:$$missing"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
+	  else \
+	    echo "vlib needs these Debian packages: sudo apt-get install$$missing"; exit 1; \
+	  fi; \
+	fi
+endef
+
+deps:
+	$(call need_debs,$(DEBS_BUILD))
+
+deps-bench: deps
+	$(call need_debs,$(DEBS_BENCH))
+
+$(BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD) -DVLIB_WERROR=$(WERROR)
+
+build: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS)
+
+check: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+run: build
+	@mkdir -p $(OUT)
+	@for src in $$(ls examples/*/*.c | sort); do \
+	  name=$$(basename $$src .c); \
+	  echo "== $$name"; \
+	  $(BUILD)/$$name $(OUT) || exit 1; \
+	done
+	@echo "images and datasets are in $(OUT)/"
+
+bench: deps-bench build
+	bench/run.sh $(BUILD)
+
+clean:
+	rm -rf $(BUILD) $(OUT)

@@ -1,0 +1,133 @@
+/*
+ * bench_canonical.c - the canonical benchmark scene (bench/SCENE.md, the
+ * same as the peers render) through vlib's public API: the MRI
+ * brainsmall, orthographic, ramp transfer function, headlight,
+ * Blinn-Phong, one voxel per sample; DVR or MIP.
+ *
+ * usage: bench_canonical VLB SIZE dvr|mip FRAMES WARMUP OUT.ppm
+ * Prints one line `SAMPLES key=vlib_<mode>_<size> ms=t1,t2,...` (the
+ * timed region is the scene's vlEnd: render and image write) and
+ * `PREP key=vlib_prep_<mode> ms=...` (the object's vlEnd: preprocessing
+ * that does not depend on the view, outside the timed region).  VL_THREADS picks the thread count.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <vlib.h>
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+/* SCENE.md: eye direction E from 30 deg azimuth and 15 deg elevation,
+ * mirrored in z for vlib's left-handed world (S E). */
+static void scene_eye(double se[3])
+{
+    const double d2r = 3.14159265358979323846 / 180.0;
+    double az = 30.0 * d2r, el = 15.0 * d2r;
+    se[0] = -cos(el) * cos(az);
+    se[1] = -sin(el);
+    se[2] = cos(el) * sin(az);
+}
+
+static double last_prep;   /* the latest object close, view-independent work */
+
+static double frame(int mip, const char *out, int size, const double d[3])
+{
+    double se[3], w = sqrt(128. * 128. + 128. * 128. + 84. * 84.);
+    scene_eye(se);
+    vlcamera cam = {{0}, {0}, {0, -1, 0}, 0., {w, w}, VL_ORTHOGRAPHIC};
+    for (int a = 0; a < 3; a++) {
+        double centre = a == 2 ? 42. : 64.;
+        cam.lookat[a] = centre + 109.78 * se[a];
+        cam.vrp[a] = cam.lookat[a] + w * se[a];
+    }
+    vlScene();
+    vlCamera(&cam);
+    vlImage((vlstring)out, 1.0, size, size);
+    vlStepSize(1., 1.);
+    vlAmbient(1., 1., 1., 1.);
+    vlToggle(VL_CASTSHADOWS | VL_REFLECTOBJECTS | VL_REFRACT | VL_RECEIVESHADOWS, VL_FALSE);
+    if (mip) {
+        vlRenderType(VL_MIP);
+    } else {
+        vlToggle(VL_FLIPNORMALS, VL_TRUE);
+        vlDirectionalLight(-se[0], -se[1], -se[2], 1., 1., 1., 1.);
+    }
+    vlObject();
+    vlScale(d[0], d[1], d[2]);
+    vlFlipPlane(VL_FALSE, VL_FALSE, VL_TRUE);
+    vlTranslate(0., 0., d[2]);
+    vlDataset(VL_F, 1, VL_FALSE);
+    if (mip) {
+        vlMap(VL_O | VL_R | VL_G | VL_B, VL_F, 2, 1);
+        vlSet(VL_KA, 1.);
+    } else {
+        vlEstimateNormal();
+        vlMap(VL_O, VL_F, 1, 1);
+        vlSet(VL_R | VL_G | VL_B, 1.);
+        vlSet(VL_KA, .2);
+        vlSet(VL_KD, .7);
+        vlSet(VL_KS, .3);
+        vlSet(VL_N, 10.);
+    }
+    double t0 = now_ms();
+    vlEnd();
+    last_prep = now_ms() - t0;
+    t0 = now_ms();
+    vlEnd();
+    double t = now_ms() - t0;
+    if (vlError() != ERR_OK) {
+        fprintf(stderr, "bench_canonical: %s\n", vlErrorString(vlError()));
+        exit(1);
+    }
+    return t;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc != 7) {
+        fprintf(stderr, "usage: bench_canonical VLB SIZE dvr|mip FRAMES WARMUP OUT.ppm\n");
+        return 2;
+    }
+    int size = atoi(argv[2]), mip = !strcmp(argv[3], "mip");
+    int frames = atoi(argv[4]), warm = atoi(argv[5]);
+    static vlfloat ramp[] = {0., 0., 25., 0., 90., 1., 1000., 1.};
+    static vlfloat mipmap[] = {0., 0., 255., 1., 1000., 1.};
+    vlvector D, V;
+
+    vlInit();
+    vlLoad(1, argv[1]);
+    if (vlError() != ERR_OK) {
+        fprintf(stderr, "bench_canonical: cannot load %s: %s\n", argv[1], vlErrorString(vlError()));
+        return 1;
+    }
+    vlDatasetDim(1, D, V);
+    double d[3] = {D[0] * V[0], D[1] * V[1], D[2] * V[2]};
+    vlMapping(1, VL_RAMP, 1, 4, ramp);
+    vlMapping(2, VL_RAMP, 1, 3, mipmap);
+    printf("# vlib %s %d: eye (S E) for vlib's left-handed world; %d warm-up + %d frames\n",
+           argv[3], size, warm, frames);
+    for (int i = 0; i < warm; i++)
+        frame(mip, argv[6], size, d);
+    double *prep = malloc(sizeof *prep * (size_t)(frames > 0 ? frames : 1));
+    printf("SAMPLES key=vlib_%s_%d ms=", argv[3], size);
+    for (int i = 0; i < frames; i++) {
+        printf("%s%.3f", i ? "," : "", frame(mip, argv[6], size, d));
+        prep[i] = last_prep;
+    }
+    printf("\nPREP key=vlib_prep_%s ms=", argv[3]);
+    for (int i = 0; i < frames; i++)
+        printf("%s%.3f", i ? "," : "", prep[i]);
+    printf("\n");
+    free(prep);
+    vlEnd();
+    return 0;
+}
