@@ -198,7 +198,43 @@ VL_API const char *vlErrorString(vlenum code); /* any time: the name of an error
 VL_API void vlLoad(vlint id, vlstring filename);             /* 4: ERR_BADID id (or id+1 .. id+k-1 of a k-channel file) taken; ERR_FILEERROR unreadable or malformed; format from the content (VLB, PGM/PPM, PNG, JPEG, BMP, ...) */
 VL_API void vlDatasetDim(vlint id, vlvector D, vlvector V); /* 7: D = voxel counts, V = cell sizes; ERR_BADID; ERR_BADPARAMS NULL D or V */
 
-/* ---- Field definition ------------------------------------------------- */
+/* ---- Field definition -------------------------------------------------
+ *
+ * An object block's field commands form a program run in call order at
+ * every sample; in a field function the same commands act at once on the
+ * current sample.  Where each one reads its sample, p being the point in
+ * the object's unit domain:
+ *
+ * vlDataset   voxel (i,j,k) centred at ((i+.5)/X, (j+.5)/Y, (k+.5)/Z).
+ * vlMap       mapping id at the value of `field`; VL_RAMP: v1 at and below
+ *             the first knot, vn at and above the last, linear between;
+ *             VL_LOOKUP: [x_i, x_i+1) gives v_i, [x_n, inf) gives v_n,
+ *             below x_1 gives 0.
+ * vlTile      the fields as defined so far, at (frac(x tx), frac(y ty),
+ *             frac(z tz)), a whole positive product mapping to 1.
+ * vlLathe     r = distance from the axis x = z = 1/2; the template's right
+ *             edge at r = gap, its left edge at gap + 1/2: u = 1 - 2(r - gap),
+ *             v = y.  A volume template: w = angle / 2 pi.
+ * vlSweep     the nearest point C of the trajectory (object space); with
+ *             d = p - C, u = 1/2 + d.H / s0, v = 1/2 + d.U / s1 (U the up
+ *             vector, H = U x tangent, s the scale at C); beyond the curve's
+ *             ends 0.  The template spans one unit at scale (1,1).  The t
+ *             given to scale and up is the fraction of the curve's length;
+ *             the default up is object y made orthogonal to the tangent
+ *             (object z where the curve runs along y).
+ * vlTrajectory LINE a b; CIRCLE c n r: c + r(cos 2 pi t e1 + sin 2 pi t e2),
+ *             e1 the axis least aligned with n; BEZIER2, BEZIER3 control
+ *             points; BSPLINE m P0..Pm-1, uniform cubic.
+ * vlTexture   each image upright as seen from outside its face:
+ *             PLANEX1 (x=0) u = 1-z, v = y;  PLANEX2 (x=1) u = z, v = y;
+ *             PLANEY1 (y=0) u = x, v = 1-z;  PLANEY2 (y=1) u = x, v = z;
+ *             PLANEZ1 (z=0) u = x, v = y;    PLANEZ2 (z=1) u = 1-x, v = y;
+ *             CYLINDRICAL u = 1/2 + atan2(x-1/2, 1/2-z) / 2 pi, v = y;
+ *             SPHERICAL the same u, v = 1/2 + asin(dy/|d|) / pi about the
+ *             centre; BOX the face of the largest |d| component, from a
+ *             3 x 2 atlas (top row left|front|right, bottom back|bottom|top).
+ *             A volume projects its first z-slice; outside [0,1]^2 reads 0.
+ */
 
 VL_API void vlSet(vlint fields, vlfloat c);                           /* 6: fields = c (object block: everywhere; field fn: at the sample); ERR_BADPARAMS no field */
 VL_API void vlDataset(vlint fields, vlint id, vlbool normalise);      /* 6: fields = dataset id reconstructed with the current filter at the sample; normalise maps [min,max] onto the file's normalise range; ERR_BADID */
