@@ -57,17 +57,31 @@ VL_API void vlObject(void)
     vla_ok();
 }
 
-/* Close a scene: render it and run its voxelisations, as asked. */
+/* Whether an object of the subtree asked for vlRenderTexture maps. */
+static int wants_textures(const vls_object *o)
+{
+    if (o->n_rtex)
+        return 1;
+    for (int i = 0; i < o->n_children; i++)
+        if (wants_textures(o->children[i]))
+            return 1;
+    return 0;
+}
+
+/* Close a scene: render its image and texture maps and run its
+ * voxelisations, as asked. */
 static void end_scene(void)
 {
     vls_scene *s = vla_g.scene;
-    int render = s->has_camera && s->image;
+    int image = s->has_camera && s->image, render = image;
+    for (int i = 0; i < s->n_objects && !render; i++)
+        render = wants_textures(s->objects[i]);
     vlenum err = ERR_OK;
     char why[VLI_WHY] = "";
 
     /* API.md vlEnd: a camera without an image or an image without a camera,
      * and no vlVoxelize either -> ERR_INCOMPLETE */
-    if (!render && (s->has_camera || s->image) && s->n_vox == 0) {
+    if (!image && (s->has_camera || s->image) && s->n_vox == 0) {
         vla_fail(VLA_vlEnd, ERR_INCOMPLETE, "the scene has %s but no %s",
                  s->has_camera ? "a camera" : "an image", s->has_camera ? "image" : "camera");
     } else if ((render || s->n_vox) && !vls_prepare(s)) {

@@ -8,8 +8,11 @@
 #include "model/scene.h"
 #include "io/io.h"
 
-/* Render scene s (vls_prepare done) and write its image atomically.
- * Called on the user's thread by the scene's vlEnd; runs the workers.
+/* Render scene s (vls_prepare done): its image when it has a camera and
+ * an image, written atomically, then the distance maps of its objects'
+ * vlRenderTexture requests (which need no camera).  Called on the user's
+ * thread by the scene's vlEnd; runs the workers (user callbacks run on
+ * them and on the calling thread).
  * Returns ERR_OK, ERR_FILEERROR (write failed; no partial file) or
  * ERR_INSUFFICIENTMEMORY, with a reason in why. */
 vlenum vlr_render(const vls_scene *s, char why[VLI_WHY]);

@@ -1,0 +1,191 @@
+/*
+ * render.c - vlr_render: the render context of a scene, the pixels of its
+ * image (super-sampling, the window), the image file, then the objects'
+ * render textures (texture.c).
+ *
+ * A pixel is the average of ss x ss rays through the centres of an ss x ss
+ * grid of equal cells of the pixel (vlSuperSample), each ray's colour
+ * composited over the background; pixels outside the vlWindow rectangle
+ * are black.  Colours are quantised to 8 bits (round(255 c)); the file is
+ * RGB, a .pgm gets the grey the io layer makes of it.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "render/render.h"
+#include "render/trace.h"
+
+/* Reflections nest at most this deep whatever vlRayDepth says: each level
+ * costs every worker a set of streams. */
+#define VLR_MAX_DEPTH 32
+
+static void setup_object(vlr_ctx *c, vlr_obj *ob, const vls_object *o, int index)
+{
+    int t = o->set.toggles, refract = t & VL_REFRACT ? VL_RFR : 0, smask = 0;
+    ob->o = o;
+    ob->index = index;
+    ob->toggles = t;
+    ob->type = o->set.render_type;
+    ob->step = o->set.step;
+    ob->expo = o->set.step / o->set.step_ref;
+    /* surfaces matter to DSR only (vlProject reads them from the object) */
+    ob->n_surf = ob->type == VL_DSR ? o->n_surf : 0;
+    ob->surf = o->surf;
+    ob->surf_off = c->sum_surf;
+    c->sum_surf += ob->n_surf;
+    if (ob->n_surf > c->max_surf)
+        c->max_surf = ob->n_surf;
+    for (int k = 0; k < ob->n_surf; k++)
+        smask |= 1 << o->surf[k].field;
+    switch (ob->type) {
+    case VL_DSR:
+        ob->need_scan = smask | refract;
+        ob->need_shadow = smask;
+        break;
+    case VL_MIP:
+        ob->need_scan = ob->need_shadow = VL_O;
+        break;
+    default:
+        ob->need_scan = VL_O | refract;
+        ob->need_shadow = VL_O;
+        break;
+    }
+    /* everything when the normal is needed: with VL_O evaluated first this
+     * is the evaluator's continuing plan; colour alone otherwise */
+    ob->need_shade = t & (VL_RECEIVELIGHT | VL_REFLECTOBJECTS) ? VLS_ALLFIELDS | VLS_NORMAL
+                                                               : VL_R | VL_G | VL_B;
+}
+
+int vlr_ctx_init(vlr_ctx *c, const vls_scene *s)
+{
+    memset(c, 0, sizeof *c);
+    c->s = s;
+    c->n_objs = s->n_objects;
+    c->n_lights = s->n_lights;
+    c->objs = vl_calloc((size_t)(c->n_objs > 0 ? c->n_objs : 1), sizeof *c->objs);
+    c->lights = vl_calloc((size_t)(c->n_lights > 0 ? c->n_lights : 1), sizeof *c->lights);
+    if (!c->objs || !c->lights) {
+        vlr_ctx_free(c);
+        return 0;
+    }
+    int reflect = 0;
+    for (int i = 0; i < c->n_objs; i++) {
+        setup_object(c, &c->objs[i], s->objects[i], i);
+        reflect |= c->objs[i].toggles & VL_REFLECTOBJECTS;
+    }
+    for (int i = 0; i < c->n_lights; i++) {
+        const vls_light *sl = &s->lights[i];
+        vlr_light *l = &c->lights[i];
+        l->directional = sl->directional;
+        if (sl->directional) {
+            vl_v3_scale(l->l, sl->v, -1);
+            vl_v3_normalize(l->l);
+        } else {
+            vl_v3_copy(l->pos, sl->v);
+        }
+        vl_v3_copy(l->att, sl->att);
+        for (int k = 0; k < 3; k++)
+            l->rgb[k] = (float)(sl->rgb[k] * sl->i);
+    }
+    for (int k = 0; k < 3; k++) {
+        c->ia[k] = (float)(s->ambient[k] * s->ambient[3]);
+        c->bg[k] = (float)s->bg[k];
+    }
+    c->ray_depth = !reflect ? 0 : s->ray_depth < VLR_MAX_DEPTH ? s->ray_depth : VLR_MAX_DEPTH;
+    c->levels = c->ray_depth + 2;
+    if (s->has_camera && s->w > 0 && s->h > 0)
+        vlr_camera_init(&c->cam, s, c->objs, c->n_objs);
+    return 1;
+}
+
+void vlr_ctx_free(vlr_ctx *c)
+{
+    vl_free(c->objs);
+    vl_free(c->lights);
+    c->objs = NULL;
+    c->lights = NULL;
+}
+
+/* ---- the image ----------------------------------------------------------------- */
+
+typedef struct image_job {
+    const vlr_ctx *c;
+    unsigned char *px;
+    int ss;
+} image_job;
+
+static unsigned char quantise(double v)
+{
+    return (unsigned char)(v > 0 ? (v < 1 ? v * 255 + 0.5 : 255) : 0);
+}
+
+static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
+{
+    const image_job *j = arg;
+    const vlr_ctx *c = j->c;
+    int ss = j->ss;
+    for (int y = y0; y < y1; y++)
+        for (int x = x0; x < x1; x++) {
+            double acc[3] = {0, 0, 0};
+            for (int sy = 0; sy < ss; sy++)
+                for (int sx = 0; sx < ss; sx++) {
+                    vlr_ray r;
+                    float rgb[3], a;
+                    vlr_camera_ray(&c->cam, x + (sx + 0.5) / ss, y + (sy + 0.5) / ss, &r);
+                    vlr_trace(w, &r, 0, -1, rgb, &a);
+                    for (int k = 0; k < 3; k++)
+                        acc[k] += rgb[k] + (1 - a) * c->bg[k];
+                }
+            unsigned char *p = j->px + 3 * ((size_t)y * (size_t)c->cam.w + (size_t)x);
+            for (int k = 0; k < 3; k++)
+                p[k] = quantise(acc[k] / (ss * ss));
+        }
+}
+
+static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
+{
+    const vls_scene *s = c->s;
+    size_t n;
+    if (!vl_mul_size((size_t)s->w * (size_t)s->h, 3, &n)) {
+        snprintf(why, VLI_WHY, "image %d x %d is too large", s->w, s->h);
+        return ERR_INSUFFICIENTMEMORY;
+    }
+    unsigned char *px = vl_calloc(n, 1);
+    if (!px) {
+        snprintf(why, VLI_WHY, "no memory for a %d x %d image", s->w, s->h);
+        return ERR_INSUFFICIENTMEMORY;
+    }
+    image_job ij = {c, px, s->ss > 0 ? s->ss : 1};
+    vlr_job job = {c, 0, 0, s->w, s->h, image_tile, &ij, "rendering"};
+    if (s->has_window) {
+        /* API.md vlWindow: the ordered corners, clipped to the image */
+        job.x0 = s->window[0] > 0 ? s->window[0] : 0;
+        job.y0 = s->window[1] > 0 ? s->window[1] : 0;
+        job.x1 = s->window[2] < s->w - 1 ? s->window[2] + 1 : s->w;
+        job.y1 = s->window[3] < s->h - 1 ? s->window[3] + 1 : s->h;
+    }
+    vlenum e = vlr_run(&job);
+    if (e != ERR_OK)
+        snprintf(why, VLI_WHY, "no memory for the render workers");
+    else
+        e = vli_image_write(s->image, s->w, s->h, 3, 8, px, why);
+    vl_free(px);
+    return e;
+}
+
+vlenum vlr_render(const vls_scene *s, char why[VLI_WHY])
+{
+    vlr_ctx c;
+    if (!vlr_ctx_init(&c, s)) {
+        snprintf(why, VLI_WHY, "no memory for the render context");
+        return ERR_INSUFFICIENTMEMORY;
+    }
+    vlenum e = ERR_OK;
+    if (s->has_camera && s->image)
+        e = render_image(&c, why);
+    if (e == ERR_OK)
+        e = vlr_textures(&c, why);
+    vlr_ctx_free(&c);
+    return e;
+}

@@ -1,0 +1,129 @@
+/*
+ * tiles.c - the tile queue that spreads a render over every core, and the
+ * progress bar.
+ *
+ * Design:
+ *  1. A job's pixel rectangle is cut into VLR_TILE x VLR_TILE tiles,
+ *     numbered row by row (the last row and column may be smaller).
+ *  2. One atomic counter hands out tile numbers: a worker takes the next
+ *     number, renders that tile, and comes back until the numbers run out.
+ *     Workers write disjoint pixels, so nothing is locked per pixel or per
+ *     sample; the only lock guards the progress bar and is only tried.
+ *  3. Workers: the calling thread and threads - 1 others, threads being
+ *     vl_thread_count() (VL_THREADS, else the online cores), never more
+ *     than there are tiles.  A thread that cannot be started just leaves
+ *     its share to the others.
+ *  4. Determinism: a pixel's value depends on nothing but the pixel (each
+ *     ray is traced alone, sub-samples are averaged in a fixed order), so
+ *     the image is the same for every thread count and schedule.
+ *  5. Memory: each worker allocates its scratch (vlr_worker_init) once,
+ *     before its first tile; a worker that cannot takes no tiles.  Tiles
+ *     left undone at the end make the job fail (ERR_INSUFFICIENTMEMORY).
+ *  6. User callbacks run on the workers; the evaluator keeps its state in
+ *     the sample (eval.h), so a worker has nothing of it to release.
+ *  7. Progress: when stderr is a terminal and the job has run for over a
+ *     second, the worker that finishes a tile redraws the bar (at most
+ *     every 0.2 s, if nobody else is drawing it): done fraction, elapsed
+ *     time and the estimate of the time left (elapsed x left / done).
+ */
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "render/trace.h"
+
+#define VLR_TILE 16
+#define VLR_BAR 30
+
+typedef struct queue {
+    const vlr_job *job;
+    int tx, n;                    /* tiles per row, tiles */
+    atomic_int next, done;
+    int tty;
+    double start, drawn;          /* monotonic seconds: job start, last redraw */
+    int shown;                    /* the bar was drawn */
+    pthread_mutex_t bar;
+} queue;
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Redraw the bar if it is due (any worker; the lock is only tried). */
+static void progress(queue *q, int done)
+{
+    if (!q->tty || pthread_mutex_trylock(&q->bar) != 0)
+        return;
+    double t = now(), el = t - q->start;
+    if (el > 1 && (t - q->drawn >= 0.2 || done == q->n)) {
+        int fill = (int)((double)VLR_BAR * done / q->n);
+        char bar[VLR_BAR + 1];
+        for (int i = 0; i < VLR_BAR; i++)
+            bar[i] = i < fill ? '#' : '.';
+        bar[VLR_BAR] = 0;
+        fprintf(stderr, "\rvlib: %s [%s] %3d%%  %.1f s, %.1f s left ", q->job->what, bar,
+                100 * done / q->n, el, el * (q->n - done) / (done > 0 ? done : 1));
+        fflush(stderr);
+        q->drawn = t;
+        q->shown = 1;
+    }
+    pthread_mutex_unlock(&q->bar);
+}
+
+static void *work(void *arg)
+{
+    queue *q = arg;
+    const vlr_job *j = q->job;
+    vlr_worker w;
+    if (vlr_worker_init(&w, j->c)) {
+        for (;;) {
+            int k = atomic_fetch_add(&q->next, 1);
+            if (k >= q->n)
+                break;
+            int x0 = j->x0 + (k % q->tx) * VLR_TILE, y0 = j->y0 + (k / q->tx) * VLR_TILE;
+            int x1 = x0 + VLR_TILE < j->x1 ? x0 + VLR_TILE : j->x1;
+            int y1 = y0 + VLR_TILE < j->y1 ? y0 + VLR_TILE : j->y1;
+            j->tile(j->arg, &w, x0, y0, x1, y1);
+            progress(q, atomic_fetch_add(&q->done, 1) + 1);
+        }
+        vlr_worker_free(&w);
+    }
+    return NULL;
+}
+
+vlenum vlr_run(const vlr_job *job)
+{
+    if (job->x1 <= job->x0 || job->y1 <= job->y0)
+        return ERR_OK;
+    queue q = {.job = job};
+    q.tx = (job->x1 - job->x0 + VLR_TILE - 1) / VLR_TILE;
+    q.n = q.tx * ((job->y1 - job->y0 + VLR_TILE - 1) / VLR_TILE);
+    atomic_init(&q.next, 0);
+    atomic_init(&q.done, 0);
+    q.tty = isatty(STDERR_FILENO);
+    q.start = q.drawn = now();
+    pthread_mutex_init(&q.bar, NULL);
+
+    int threads = vl_thread_count();
+    if (threads > q.n)
+        threads = q.n;
+    pthread_t tid[256];
+    int started = 0;
+    for (int i = 1; i < threads; i++) {
+        if (pthread_create(&tid[started], NULL, work, &q) != 0)
+            break;
+        started++;
+    }
+    work(&q);
+    for (int i = 0; i < started; i++)
+        pthread_join(tid[i], NULL);
+    if (q.shown)
+        fputc('\n', stderr);
+    pthread_mutex_destroy(&q.bar);
+    return atomic_load(&q.done) == q.n ? ERR_OK : ERR_INSUFFICIENTMEMORY;
+}

@@ -1,0 +1,499 @@
+/*
+ * trace.c - the sampling loop every ray runs: primary and reflected rays
+ * (colour) and shadow rays (transmittance) share it.
+ *
+ * A ray meets each object it may see in one interval [t0, t1] (clip.c).
+ * Each object is a *stream* of samples at its own interval s, placed from
+ * where the ray enters it: t = t0 + (i + 1/2) s, so a slab of thickness
+ * L = n s holds exactly n samples.  The streams are merged by depth: the
+ * stream with the nearest next event goes next (ties: the object declared
+ * first), so overlapping objects are composited in a fixed order (API.md
+ * semantics 10).  An event is
+ *
+ *   SAMPLE    DVR: evaluate VL_O; where it is > 0, the rest and the normal
+ *             (vlp_eval_more), shade, and composite front to back with
+ *             alpha = 1 - (1 - o)^(s/d) (semantics 5).  DSR: evaluate the
+ *             surface fields; each sign change of field - tau since the
+ *             previous sample is refined (Illinois false position), the
+ *             whole sample is evaluated there, shaded and composited with
+ *             its opacity; crossings of one interval go in depth order.
+ *   MIP_SCAN  at t0 of a MIP object: march its whole interval at once for
+ *             the sample of greatest opacity (the first of equals), which
+ *             becomes a MIP_PICK event at its own depth.
+ *   MIP_PICK  composite the pick with its ambient colour and its opacity as
+ *             it is (semantics 7).
+ *   EXIT      at t1 of a refracting object the ray is inside of: leave its
+ *             medium (below).
+ *
+ * A ray stops once its accumulated opacity reaches 1 - 1/512.  Every
+ * advance of a stream, the MIP scan's too, goes through `next_sample`, the
+ * one place where a skip over empty space would move i forward.
+ *
+ * Refraction (VL_REFRACT, colour rays): the ray carries the index n of the
+ * medium it is in (1 at the start: vacuum).  A refracting object's samples
+ * also evaluate VL_RFR (0 means 1); when a sample's index differs from the
+ * ray's, the ray bends by Snell's law: at the face it entered by when it is
+ * the object's first sample on this ray (the face's normal), else half-way
+ * since the previous sample (the sample's normal; if it has none, the
+ * gradient of the index by central differences with the object's
+ * vlNeighborhood offsets).  Leaving the region of the object whose medium
+ * the ray is in bends it back to n = 1 at the exit face.  Total internal
+ * reflection mirrors the ray and keeps its medium.  A bend starts the ray
+ * afresh from the bend point (every stream clipped again; the sample that
+ * saw the change is not composited); at most VLR_MAX_BENDS bends a ray,
+ * then it goes straight on.  Shadow rays and MIP objects do not bend.
+ *
+ * Shadow rays see the VL_CASTSHADOWS objects as the render type draws
+ * them: a DVR object absorbs alpha at each sample, a DSR surface its
+ * opacity at each crossing, a MIP object its pick's opacity.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "render/trace.h"
+
+#define VLR_MAX_BENDS 64
+#define VLR_REFINE 6              /* false-position steps per surface crossing */
+#define VLR_RFR 8                 /* index of VL_RFR among the fields */
+
+enum { ST_SAMPLE, ST_MIP_SCAN, ST_MIP_PICK, ST_EXIT, ST_DONE };
+
+typedef struct vlr_stream {
+    const vlr_obj *ob;
+    double t0, t1;
+    int fin, fout;                /* faces the interval starts and ends on */
+    int state;
+    long i;                       /* next sample */
+    double t;                     /* depth of the next event */
+    double tprev;                 /* the previous sample's depth */
+    int have_prev;
+    double *g;                    /* DSR: field - tau of each surface at tprev */
+    float pick;                   /* MIP: the pick's opacity */
+} vlr_stream;
+
+/* A ray being marched. */
+typedef struct path {
+    vlr_worker *w;
+    vlr_ray r;
+    int shadow;                   /* transmittance only */
+    int depth;                    /* reflection level (colour rays) */
+    int level;                    /* the worker's stream set in use */
+    int mask;                     /* toggle an object needs to be seen */
+    int skip;                     /* object not seen (-1 none) */
+    float rgb[3], a;              /* premultiplied colour; opacity (shadow: 1 - T) */
+    double n_cur;                 /* index of refraction the ray is in */
+    int medium;                   /* object giving it, -1 vacuum */
+    int bends;
+} path;
+
+/* ---- workers' scratch ------------------------------------------------------ */
+
+int vlr_worker_init(vlr_worker *w, const vlr_ctx *c)
+{
+    size_t lv = (size_t)c->levels;
+    w->c = c;
+    w->streams = vl_calloc(lv * (size_t)(c->n_objs > 0 ? c->n_objs : 1), sizeof *w->streams);
+    w->gprev = vl_calloc(lv * (size_t)(c->sum_surf > 0 ? c->sum_surf : 1), sizeof *w->gprev);
+    w->cross = vl_calloc(lv * (size_t)(c->max_surf > 0 ? c->max_surf : 1), sizeof *w->cross);
+    if (!w->streams || !w->gprev || !w->cross) {
+        vlr_worker_free(w);
+        return 0;
+    }
+    return 1;
+}
+
+void vlr_worker_free(vlr_worker *w)
+{
+    vl_free(w->streams);
+    vl_free(w->gprev);
+    vl_free(w->cross);
+    w->streams = NULL;
+    w->gprev = NULL;
+    w->cross = NULL;
+}
+
+/* ---- compositing ------------------------------------------------------------ */
+
+static void composite(path *p, const float c[3], float alpha)
+{
+    float k = (1 - p->a) * alpha;
+    for (int i = 0; i < 3; i++)
+        p->rgb[i] += k * c[i];
+    p->a += k;
+}
+
+static void absorb(path *p, float alpha) { p->a += (1 - p->a) * alpha; }
+
+/* Opacity o of a sample clamped to [0,1], NaN -> 0. */
+static double opacity(double o) { return o > 0 ? (o < 1 ? o : 1) : 0; }
+
+/* ---- streams ---------------------------------------------------------------- */
+
+/* Put stream s on its sample s->i: s->t, 0 when that lies past the end.
+ * Every advance of every stream comes through here, the one place where a
+ * per-object skip over empty space would move i forward. */
+static int next_sample(vlr_stream *s)
+{
+    s->t = s->t0 + ((double)s->i + 0.5) * s->ob->step;
+    return s->t < s->t1;
+}
+
+/* Place stream s on sample s->i, or on its end. */
+static void seek(const path *p, vlr_stream *s)
+{
+    if (next_sample(s))
+        return;
+    s->t = s->t1;
+    s->state = !p->shadow && (s->ob->toggles & VL_REFRACT) ? ST_EXIT : ST_DONE;
+}
+
+/* The streams of the objects ray p may see; returns how many. */
+static int open_streams(path *p, vlr_stream *st)
+{
+    const vlr_ctx *c = p->w->c;
+    double *g = p->w->gprev + (size_t)p->level * (size_t)c->sum_surf;
+    int n = 0;
+    for (int j = 0; j < c->n_objs; j++) {
+        const vlr_obj *ob = &c->objs[j];
+        vlr_stream *s = &st[n];
+        if (!(ob->toggles & p->mask) || j == p->skip || (ob->type == VL_DSR && ob->n_surf == 0))
+            continue;   /* API.md semantics 7: DSR without surfaces draws nothing */
+        if (!vlr_clip(ob->o, &p->r, &s->t0, &s->t1, &s->fin, &s->fout))
+            continue;
+        s->ob = ob;
+        s->i = 0;
+        s->have_prev = 0;
+        s->g = g + ob->surf_off;
+        if (ob->type == VL_MIP) {
+            s->state = ST_MIP_SCAN;
+            s->t = s->t0;
+        } else {
+            s->state = ST_SAMPLE;
+            seek(p, s);
+        }
+        n++;
+    }
+    return n;
+}
+
+/* ---- refraction --------------------------------------------------------------- */
+
+static double index_of(double rfr) { return rfr > 0 ? rfr : 1; }   /* RFR 0: vacuum */
+
+/* Gradient of the index of refraction at x (world, central differences). */
+static void rfr_gradient(const vls_object *o, const double x[3], double g[3])
+{
+    for (int a = 0; a < 3; a++) {
+        double h = o->set.nbhd[a], xp[3], xm[3], np, nm;
+        vlp_sample s;
+        vl_v3_copy(xp, x);
+        vl_v3_copy(xm, x);
+        xp[a] += h;
+        xm[a] -= h;
+        np = index_of(vlp_eval_world(&s, o, xp, VL_RFR) ? s.f[VLR_RFR] : 0);
+        nm = index_of(vlp_eval_world(&s, o, xm, VL_RFR) ? s.f[VLR_RFR] : 0);
+        g[a] = (np - nm) / (2 * h);
+    }
+}
+
+/* Bend ray p at depth tb into index n2 across a surface of normal nrm
+ * (any orientation, any length).  Without a usable normal the ray just
+ * enters the new medium.  Returns 1 when the ray was bent (it restarts). */
+static int bend(path *p, const double nrm[3], double tb, double n2, int obj)
+{
+    double N[3], nd[3], o[3];
+    vl_v3_copy(N, nrm);
+    double len = vl_v3_normalize(N);
+    if (!(len > 0) || !isfinite(len)) {
+        p->n_cur = n2;
+        p->medium = n2 != 1 ? obj : -1;
+        return 0;
+    }
+    double c = -vl_v3_dot(N, p->r.d);
+    if (c < 0) {
+        vl_v3_scale(N, N, -1);
+        c = -c;
+    }
+    double eta = p->n_cur / n2, k = 1 - eta * eta * (1 - c * c);
+    if (k < 0) {
+        vl_v3_madd(nd, p->r.d, N, 2 * c);   /* total internal reflection */
+    } else {
+        vl_v3_scale(nd, p->r.d, eta);
+        vl_v3_madd(nd, nd, N, eta * c - sqrt(k));
+        p->n_cur = n2;
+        p->medium = n2 != 1 ? obj : -1;
+    }
+    vl_v3_normalize(nd);
+    vl_v3_madd(o, p->r.o, p->r.d, tb);
+    vl_v3_copy(p->r.o, o);
+    vl_v3_copy(p->r.d, nd);
+    p->bends++;
+    return 1;
+}
+
+/* Sample smp (evaluated for `had`) of stream s at depth t and point x has
+ * index n, not the ray's: find where and how to bend. */
+static int refract(path *p, vlr_stream *s, vlp_sample *smp, int hit, int had, const double x[3],
+                   double t, double n)
+{
+    const vlr_obj *ob = s->ob;
+    double nrm[3] = {0, 0, 0}, tb;
+    if (!s->have_prev) {
+        tb = s->t0;
+        if (s->fin >= 0)
+            vlr_face_normal(ob->o, s->fin, nrm);
+    } else {
+        tb = 0.5 * (s->tprev + t);
+    }
+    if (nrm[0] == 0 && nrm[1] == 0 && nrm[2] == 0 && hit) {
+        vlp_eval_more(smp, had, had | VLS_NORMAL);
+        vl_v3_copy(nrm, smp->n);
+    }
+    if (nrm[0] == 0 && nrm[1] == 0 && nrm[2] == 0)
+        rfr_gradient(ob->o, x, nrm);
+    return bend(p, nrm, tb, n, ob->index);
+}
+
+/* End of the interval of a refracting object: out of its medium. */
+static int exit_medium(path *p, const vlr_stream *s)
+{
+    double nrm[3] = {0, 0, 0};
+    if (p->medium != s->ob->index || p->n_cur == 1 || p->bends >= VLR_MAX_BENDS)
+        return 0;
+    if (s->fout >= 0)
+        vlr_face_normal(s->ob->o, s->fout, nrm);
+    return bend(p, nrm, s->t1, 1, -1);
+}
+
+/* ---- DVR ------------------------------------------------------------------------ */
+
+static void dvr(path *p, const vlr_obj *ob, vlp_sample *smp, int had, const double x[3])
+{
+    double o = opacity(smp->f[0]);
+    if (o == 0)
+        return;
+    float alpha = (float)(ob->expo == 1 ? o : 1 - pow(1 - o, ob->expo));
+    if (p->shadow) {
+        absorb(p, alpha);
+        return;
+    }
+    float c[3];
+    vlp_eval_more(smp, had, ob->need_shade);
+    vlr_shade(p->w, ob, smp, x, p->r.d, p->depth, c);
+    composite(p, c, alpha);
+}
+
+/* ---- DSR ------------------------------------------------------------------------ */
+
+/* Field f of ob at depth t of the ray. */
+static double field_at(const path *p, const vlr_obj *ob, int f, double t)
+{
+    double x[3];
+    vlp_sample s;
+    vl_v3_madd(x, p->r.o, p->r.d, t);
+    return vlp_eval_world(&s, ob->o, x, 1 << f) ? s.f[f] : 0;
+}
+
+/* Where field f - tau, ga at ta and gb at tb (opposite signs), is zero:
+ * Illinois false position keeps the bracket and converges superlinearly. */
+static double refine(const path *p, const vlr_obj *ob, int f, double tau, double ta, double ga,
+                     double tb, double gb)
+{
+    double fa = ga, fb = gb;
+    int kept = 0;   /* -1: b kept last step, +1: a kept */
+    for (int it = 0; it < VLR_REFINE; it++) {
+        double tc = ta + (tb - ta) * fa / (fa - fb);
+        if (!(tc > ta && tc < tb))
+            tc = 0.5 * (ta + tb);
+        double gc = field_at(p, ob, f, tc) - tau;
+        if (gc == 0)
+            return tc;
+        if (isnan(gc))
+            break;
+        if ((gc < 0) == (ga < 0)) {
+            ta = tc;
+            ga = fa = gc;
+            if (kept < 0)
+                fb *= 0.5;
+            kept = -1;
+        } else {
+            tb = tc;
+            gb = fb = gc;
+            if (kept > 0)
+                fa *= 0.5;
+            kept = 1;
+        }
+    }
+    return ta + (tb - ta) * ga / (ga - gb);
+}
+
+/* A surface point of ob at depth t: evaluate, shade, composite. */
+static void surface(path *p, const vlr_obj *ob, double t)
+{
+    double x[3];
+    vlp_sample s;
+    vl_v3_madd(x, p->r.o, p->r.d, t);
+    if (!vlp_eval_world(&s, ob->o, x, VL_O))
+        return;
+    double o = opacity(s.f[0]);
+    if (o == 0)
+        return;
+    if (p->shadow) {
+        absorb(p, (float)o);
+        return;
+    }
+    float c[3];
+    vlp_eval_more(&s, VL_O, ob->need_shade);
+    vlr_shade(p->w, ob, &s, x, p->r.d, p->depth, c);
+    composite(p, c, (float)o);
+}
+
+static void dsr(path *p, vlr_stream *s, const vlp_sample *smp, int hit, double t)
+{
+    const vlr_obj *ob = s->ob;
+    double *cr = p->w->cross + (size_t)p->level * (size_t)p->w->c->max_surf;
+    int nc = 0;
+    for (int k = 0; k < ob->n_surf; k++) {
+        int f = ob->surf[k].field;
+        double tau = ob->surf[k].tau, g = (hit ? smp->f[f] : 0) - tau, gp = s->g[k];
+        if (s->have_prev && !isnan(g) && !isnan(gp) && (g < 0) != (gp < 0)) {
+            double tc = refine(p, ob, f, tau, s->tprev, gp, t, g);
+            int j = nc++;
+            while (j > 0 && cr[j - 1] > tc) {
+                cr[j] = cr[j - 1];
+                j--;
+            }
+            cr[j] = tc;
+        }
+        s->g[k] = g;
+    }
+    for (int j = 0; j < nc && p->a < VLR_OPAQUE; j++)
+        surface(p, ob, cr[j]);
+}
+
+/* ---- MIP ------------------------------------------------------------------------ */
+
+static void mip_scan(path *p, vlr_stream *s)
+{
+    const vlr_obj *ob = s->ob;
+    double best = 0, tbest = 0;
+    for (s->i = 0; next_sample(s); s->i++) {
+        double x[3];
+        vlp_sample smp;
+        vl_v3_madd(x, p->r.o, p->r.d, s->t);
+        if (vlp_eval_world(&smp, ob->o, x, VL_O) && smp.f[0] > best) {
+            best = smp.f[0];
+            tbest = s->t;
+        }
+    }
+    if (best > 0) {
+        s->state = ST_MIP_PICK;
+        s->t = tbest;
+        s->pick = (float)opacity(best);
+    } else {
+        s->state = ST_DONE;
+    }
+}
+
+static void mip_pick(path *p, const vlr_stream *s)
+{
+    double x[3];
+    vlp_sample smp;
+    float c[3];
+    if (p->shadow) {
+        absorb(p, s->pick);
+        return;
+    }
+    vl_v3_madd(x, p->r.o, p->r.d, s->t);
+    vlp_eval_world(&smp, s->ob->o, x, VL_R | VL_G | VL_B | VL_KA);
+    vlr_shade_ambient(p->w->c, s->ob, &smp, c);
+    composite(p, c, s->pick);
+}
+
+/* ---- the loop ----------------------------------------------------------------------- */
+
+/* One sample of stream s; 1 when the ray bent (restart). */
+static int sample(path *p, vlr_stream *s)
+{
+    const vlr_obj *ob = s->ob;
+    double t = s->t, x[3];
+    vlp_sample smp;
+    int need = p->shadow ? ob->need_shadow : ob->need_scan;
+    vl_v3_madd(x, p->r.o, p->r.d, t);
+    int hit = vlp_eval_world(&smp, ob->o, x, need);
+    if (!p->shadow && (ob->toggles & VL_REFRACT) && p->bends < VLR_MAX_BENDS) {
+        double n = index_of(hit ? smp.f[VLR_RFR] : 0);
+        if (n != p->n_cur && refract(p, s, &smp, hit, need, x, t, n))
+            return 1;
+    }
+    if (ob->type == VL_DVR) {
+        if (hit)
+            dvr(p, ob, &smp, need, x);
+    } else {
+        dsr(p, s, &smp, hit, t);
+    }
+    s->tprev = t;
+    s->have_prev = 1;
+    s->i++;
+    seek(p, s);
+    return 0;
+}
+
+static int event(path *p, vlr_stream *s)
+{
+    switch (s->state) {
+    case ST_MIP_SCAN:
+        mip_scan(p, s);
+        return 0;
+    case ST_MIP_PICK:
+        s->state = ST_DONE;
+        mip_pick(p, s);
+        return 0;
+    case ST_EXIT:
+        s->state = ST_DONE;
+        return exit_medium(p, s);
+    default:
+        return sample(p, s);
+    }
+}
+
+static void march(path *p)
+{
+    const vlr_ctx *c = p->w->c;
+    vlr_stream *st = p->w->streams + (size_t)p->level * (size_t)c->n_objs;
+    for (;;) {
+        int n = open_streams(p, st), bent = 0;
+        while (!bent) {
+            int k = -1;
+            double tb = INFINITY;
+            for (int j = 0; j < n; j++)
+                if (st[j].state != ST_DONE && st[j].t < tb) {
+                    tb = st[j].t;
+                    k = j;
+                }
+            if (k < 0)
+                return;
+            bent = event(p, &st[k]);
+            if (p->a >= VLR_OPAQUE)
+                return;
+        }
+    }
+}
+
+void vlr_trace(vlr_worker *w, const vlr_ray *r, int depth, int skip, float rgb[3], float *a)
+{
+    path p = {.w = w, .r = *r, .depth = depth, .level = depth,
+              .mask = depth ? VL_REFLECTINOBJECTS : VL_VISIBLE, .skip = skip, .n_cur = 1, .medium = -1};
+    march(&p);
+    for (int i = 0; i < 3; i++)
+        rgb[i] = p.rgb[i];
+    *a = p.a;
+}
+
+float vlr_transmit(vlr_worker *w, const vlr_ray *r)
+{
+    path p = {.w = w, .r = *r, .shadow = 1, .level = w->c->levels - 1, .mask = VL_CASTSHADOWS,
+              .skip = -1, .n_cur = 1, .medium = -1};
+    march(&p);
+    return 1 - p.a;
+}

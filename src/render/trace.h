@@ -1,0 +1,165 @@
+/*
+ * trace.h - inside the renderer: the render context built once per scene
+ * (read-only, shared by every worker), a worker's scratch memory, rays and
+ * the functions the render files share.
+ *
+ * Files: render.c (vlr_render: context, pixels, image file), camera.c
+ * (primary rays), clip.c (ray against an object's box and region),
+ * trace.c (the sampling loop: DVR, DSR, MIP, refraction, shadow
+ * transmittance), shade.c (lighting, shadows, reflection), tiles.c (the
+ * tile queue and the workers), texture.c (vlRenderTexture).
+ */
+#ifndef VLR_TRACE_H
+#define VLR_TRACE_H
+
+#include "model/scene.h"
+#include "model/eval.h"
+
+/* Accumulated opacity at which a ray stops (API.md semantics 5). */
+#define VLR_OPAQUE (1.0f - 1.0f / 512.0f)
+
+/* ---- the context ----------------------------------------------------------- */
+
+/* A top-level object as the renderer sees it. */
+typedef struct vlr_obj {
+    const vls_object *o;
+    int index;                 /* among the scene's top-level objects */
+    int toggles;
+    int type;                  /* VL_DVR, VL_DSR, VL_MIP */
+    double step;               /* sampling interval, world units */
+    double expo;               /* step / step_ref: alpha = 1 - (1 - o)^expo */
+    int need_scan;             /* bits of the first evaluation of a sample */
+    int need_shade;            /* bits shading needs on top of that */
+    int need_shadow;           /* bits a shadow ray's first evaluation needs */
+    int n_surf;
+    const vls_surface *surf;
+    int surf_off;              /* this object's slots in a level's surface values */
+} vlr_obj;
+
+typedef struct vlr_light {
+    int directional;
+    double l[3];               /* directional: unit vector towards the light */
+    double pos[3];             /* point light */
+    double att[3];             /* c1, c2, c3 */
+    float rgb[3];              /* colour times intensity */
+} vlr_light;
+
+typedef struct vlr_cam {
+    int ortho;
+    double eye[3];
+    double d[3], u[3], r[3];   /* unit view direction, up, right = u x d */
+    double centre[3];          /* centre of the view window */
+    double ww, wh;             /* window width and height, world units */
+    int w, h;                  /* image size */
+    double sc[3], sr;          /* sphere bounding every object (orthographic start) */
+} vlr_cam;
+
+typedef struct vlr_ctx {
+    const vls_scene *s;
+    vlr_obj *objs;
+    int n_objs;
+    vlr_light *lights;
+    int n_lights;
+    float ia[3];               /* ambient light: rgb times intensity */
+    float bg[3];
+    int ray_depth;
+    int levels;                /* ray_depth + 1 colour levels, then one for shadows */
+    int sum_surf, max_surf;    /* surfaces over all objects, most of one object */
+    vlr_cam cam;
+} vlr_ctx;
+
+/* Build the context of a prepared scene (camera too when it has one);
+ * 0 when memory runs out.  vlr_ctx_free releases what it holds. */
+int vlr_ctx_init(vlr_ctx *c, const vls_scene *s);
+void vlr_ctx_free(vlr_ctx *c);
+
+/* ---- rays and workers ------------------------------------------------------ */
+
+typedef struct vlr_ray {
+    double o[3], d[3];         /* origin, unit direction */
+    double tmax;               /* INFINITY, or the distance to a point light */
+} vlr_ray;
+
+struct vlr_stream;
+
+/* One worker's scratch: a set of per-object streams for each ray level
+ * (primary 0, reflections 1..ray_depth, shadow rays last), so that the
+ * sampling loop never allocates. */
+typedef struct vlr_worker {
+    const vlr_ctx *c;
+    struct vlr_stream *streams;    /* levels x n_objs */
+    double *gprev;                 /* levels x sum_surf: DSR values at the previous sample */
+    double *cross;                 /* levels x max_surf: DSR crossings of one interval */
+} vlr_worker;
+
+/* 0 when memory runs out (nothing held then). */
+int vlr_worker_init(vlr_worker *w, const vlr_ctx *c);
+void vlr_worker_free(vlr_worker *w);
+
+/* ---- camera (camera.c) ------------------------------------------------------ */
+
+/* The camera of scene s (API.md semantics 8) over the objects of c. */
+void vlr_camera_init(vlr_cam *cam, const vls_scene *s, const vlr_obj *objs, int n_objs);
+/* The primary ray through image point (px, py), pixel units from the top
+ * left corner of the image (pixel (i,j)'s centre is (i + .5, j + .5)). */
+void vlr_camera_ray(const vlr_cam *cam, double px, double py, vlr_ray *r);
+
+/* ---- clipping (clip.c) -------------------------------------------------------- */
+
+/* The part [*t0, *t1] of ray r (t in [0, r->tmax]) inside object o's
+ * sampled region: a slab test against the world box, then exactly
+ * against the object-space region [dlo, dhi] through the inverse matrix.
+ * *fin and *fout name the faces the ray enters and leaves by (axis + 3
+ * for the upper face), -1 when the interval starts at the origin or ends
+ * at tmax.  Returns 0 when the ray misses. */
+int vlr_clip(const vls_object *o, const vlr_ray *r, double *t0, double *t1, int *fin, int *fout);
+/* World-space normal (not unit) of face f of o's region, pointing out. */
+void vlr_face_normal(const vls_object *o, int f, double n[3]);
+
+/* ---- tracing (trace.c) -------------------------------------------------------- */
+
+/* Composite ray r at `depth` (0 primary; reflections 1..ray_depth) front
+ * to back: *rgb premultiplied colour, *a accumulated opacity.  Primary
+ * rays see VL_VISIBLE objects, reflected rays VL_REFLECTINOBJECTS objects
+ * but the one they leave (`skip`, -1 for none). */
+void vlr_trace(vlr_worker *w, const vlr_ray *r, int depth, int skip, float rgb[3], float *a);
+
+/* Transmittance along a shadow ray through the VL_CASTSHADOWS objects. */
+float vlr_transmit(vlr_worker *w, const vlr_ray *r);
+
+/* ---- shading (shade.c) -------------------------------------------------------- */
+
+/* Colour c of sample s of object ob at world point x seen along unit ray
+ * direction d by a ray at `depth` (API.md semantics 6, shadows,
+ * reflection). */
+void vlr_shade(vlr_worker *w, const vlr_obj *ob, const vlp_sample *s, const double x[3],
+               const double d[3], int depth, float c[3]);
+/* The MIP colour of a sample: its ambient term (C with VL_RECEIVELIGHT off). */
+void vlr_shade_ambient(const vlr_ctx *c, const vlr_obj *ob, const vlp_sample *s, float out[3]);
+
+/* ---- render textures (texture.c) ------------------------------------------------ */
+
+/* Write the distance map of every vlRenderTexture request of every object
+ * (children too).  ERR_OK, ERR_FILEERROR (no partial file) or
+ * ERR_INSUFFICIENTMEMORY, with a reason in why. */
+vlenum vlr_textures(const vlr_ctx *c, char why[VLI_WHY]);
+
+/* ---- tiles (tiles.c) ----------------------------------------------------------- */
+
+/* Work over the pixel rectangle [x0,x1) x [y0,y1), handed out in tiles:
+ * tile(arg, worker, tx0, ty0, tx1, ty1) for each.  `what` names the job on
+ * the progress bar. */
+typedef struct vlr_job {
+    const vlr_ctx *c;
+    int x0, y0, x1, y1;
+    void (*tile)(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1);
+    void *arg;
+    const char *what;
+} vlr_job;
+
+/* Run a job on every core (VL_THREADS overrides).  ERR_OK, or
+ * ERR_INSUFFICIENTMEMORY when no worker could get its scratch memory or
+ * tiles were left undone. */
+vlenum vlr_run(const vlr_job *job);
+
+#endif
