@@ -74,18 +74,25 @@ static void sample_init(vlp_sample *s, const vls_object *o)
     s->fsrc = NULL;
     s->empty = 0;
     s->secondary = 0;
+    s->raw = 0;
     s->pc = 0;
     s->allowed = 0;
     s->filter = o->set.filter;
     s->kid_valid = 0;
 }
 
-/* Place s at world point x: q and p; 0 for an empty sample. */
-static int locate(vlp_sample *s, const vls_object *o, const double x[3])
+/* Place s at world point x: q and p (p = q for a raw sample); 0 for an
+ * empty sample. */
+static int locate(vlp_sample *s, const vls_object *o, const double x[3], int raw)
 {
     sample_init(s, o);
+    s->raw = raw;
     vl_v3_copy(s->x, x);
     vl_mat_point(s->q, &o->inv, x);
+    if (raw) {
+        vl_v3_copy(s->p, s->q);
+        return 1;
+    }
     if (!inside(s->q, o->dlo, o->dhi) || !deform(o, s->q, s->p, s)) {
         s->empty = 1;
         return 0;
@@ -119,7 +126,7 @@ static void restart(vlp_sample *s)
 
 int vlp_eval_world(vlp_sample *s, const vls_object *o, const double x[3], int need)
 {
-    if (!locate(s, o, x))
+    if (!locate(s, o, x, 0))
         return 0;
     if (need == VL_O && o->an)
         run_plan(s, o->n_ops, &o->an->first);
@@ -149,7 +156,7 @@ void vlp_eval_more(vlp_sample *s, int had, int need)
  * secondary sample of s's object. */
 static void prefix_at(vlp_sample *t, const vlp_sample *s, const double x[3], int end, int need)
 {
-    if (locate(t, s->obj, x)) {
+    if (locate(t, s->obj, x, s->raw)) {
         t->secondary = 1;
         run(t, end, need);
     }
@@ -188,6 +195,7 @@ static void exec_tile(vlp_sample *s, const vlp_op *op)
     vl_v3_copy(t.q, pt);
     vl_v3_copy(t.p, pt);
     t.secondary = s->secondary;
+    t.raw = s->raw;
     run(&t, s->pc, op->fields);
     for (int i = 0; i < VLS_NFIELDS; i++)
         if (op->fields & (1 << i))
@@ -364,6 +372,7 @@ double vlp_field_at(const vls_object *o, const double p[3], int idx)
 {
     vlp_sample t;
     sample_init(&t, o);
+    t.raw = 1;
     vl_v3_copy(t.p, p);
     vl_v3_copy(t.q, p);
     vl_mat_point(t.x, &o->m, p);

@@ -36,6 +36,9 @@ typedef struct vlp_sample {
     const vlp_op *fsrc;             /* the vlDataset op that last set F, or NULL */
     int empty;                      /* deformed outside the boundary: all fields 0 */
     int secondary;                  /* a secondary point: never estimates normals */
+    int raw;                        /* points are program points as they are: the
+                                       deformation chain is not run (the fields an
+                                       STF reads, and their re-evaluations) */
     int pc;                         /* index of the op running */
     int allowed;                    /* fields the running field function may set */
     vld_filter filter;              /* filter of commands a field function calls */
