@@ -1,6 +1,9 @@
 /*
  * testutil.c - scratch folders and file helpers for the tests.
  */
+#undef _POSIX_C_SOURCE
+#define _XOPEN_SOURCE 700   /* nftw */
+#include <ftw.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,12 +12,28 @@
 
 #include "testutil.h"
 
+static char dir[512];
+
+static int remove_one(const char *path, const struct stat *st, int flag, struct FTW *ftw)
+{
+    (void)st, (void)flag, (void)ftw;
+    return remove(path);
+}
+
+/* The scratch folder goes when the program ends (VLT_KEEP=1 keeps it). */
+static void remove_dir(void)
+{
+    if (!getenv("VLT_KEEP"))
+        nftw(dir, remove_one, 16, FTW_DEPTH | FTW_PHYS);
+}
+
 const char *vlt_dir(void)
 {
-    static char dir[512];
     if (!dir[0]) {
-        snprintf(dir, sizeof dir, "scratch-%ld", (long)getpid());
+        const char *tmp = getenv("TMPDIR");
+        snprintf(dir, sizeof dir, "%s/vlib-test-%ld", tmp && *tmp ? tmp : "/tmp", (long)getpid());
         mkdir(dir, 0755);
+        atexit(remove_dir);
     }
     return dir;
 }

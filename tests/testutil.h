@@ -13,8 +13,9 @@
 
 #include "vlib.h"
 
-/* A fresh scratch folder for this test program (made on first use, under
- * the build's test folder); vlt_path("x.vlb") names a file in it. */
+/* A fresh scratch folder for this test program (made on first use under
+ * $TMPDIR or /tmp, removed at exit unless VLT_KEEP is set);
+ * vlt_path("x.vlb") names a file in it. */
 const char *vlt_dir(void);
 const char *vlt_path(const char *name);   /* static buffer, 8 rotating slots */
 
