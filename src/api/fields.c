@@ -24,7 +24,13 @@ static void emit(vla_cmd cmd, const vlp_op *op)
                      op->fields, s->allowed);
             return;
         }
+        /* at the function's p, which it may have moved */
+        double p[3];
+        vl_v3_copy(p, s->p);
+        if (s->fnp)
+            vl_v3_copy(s->p, s->fnp);
         vlp_exec(s, op);
+        vl_v3_copy(s->p, p);
         vla_ok();
         return;
     }

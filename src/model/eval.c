@@ -72,6 +72,7 @@ static void sample_init(vlp_sample *s, const vls_object *o)
     memset(s->f, 0, sizeof s->f);
     vl_v3_set(s->n, 0, 0, 0);
     s->fsrc = NULL;
+    s->fnp = NULL;
     s->empty = 0;
     s->secondary = 0;
     s->raw = 0;
@@ -169,8 +170,14 @@ static void set_fields(vlp_sample *s, int fields, double v, const vlp_op *src)
     for (int i = 0; i < VLS_NFIELDS; i++)
         if (fields & (1 << i))
             s->f[i] = v;
-    if (fields & VL_F)
-        s->fsrc = src;
+    if (!(fields & VL_F))
+        return;
+    const vls_object *o = s->obj;
+    if (src && !(src >= o->ops && src < o->ops + o->n_ops)) {
+        s->fsrc_copy = *src;   /* a field function's op lives on its caller's stack */
+        src = &s->fsrc_copy;
+    }
+    s->fsrc = src;
 }
 
 /* frac for vlTile, with the periods closed at the top: a positive whole
@@ -268,14 +275,19 @@ void vlp_exec(vlp_sample *s, const vlp_op *op)
         exec_tile(s, op);
         break;
     case VLP_FUNCTION: {
-        vlvector p = {s->p[0], s->p[1], s->p[2]};   /* a copy: API.md vlFunction */
+        /* a copy (API.md vlFunction); the commands the function calls read
+         * it, so moving p moves them (chapter 8.6.7) and nothing else */
+        vlvector p = {s->p[0], s->p[1], s->p[2]};
         int allowed = s->allowed;
         vld_filter filter = s->filter;
+        const double *fnp = s->fnp;
         s->allowed = op->fields;
         s->filter = op->filter;
+        s->fnp = p;
         VLP_CALLBACK(VLA_FIELDFN, s, op->fn(p, op->misc));
         s->allowed = allowed;
         s->filter = filter;
+        s->fnp = fnp;
         break;
     }
     case VLP_ESTIMATE_NORMAL:

@@ -34,6 +34,10 @@ typedef struct vlp_sample {
     double f[VLS_NFIELDS];
     double n[3];
     const vlp_op *fsrc;             /* the vlDataset op that last set F, or NULL */
+    vlp_op fsrc_copy;               /* that op, when a field function's command
+                                       (whose op does not outlive it) set F */
+    const double *fnp;              /* the running field function's p (which it may
+                                       change for the commands it calls), or NULL */
     int empty;                      /* deformed outside the boundary: all fields 0 */
     int secondary;                  /* a secondary point: never estimates normals */
     int raw;                        /* points are program points as they are: the
