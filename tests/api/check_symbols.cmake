@@ -1,0 +1,67 @@
+# check_symbols.cmake - the shared library exports exactly the public names:
+# every function the public headers declare with VL_API (vl* and vlu*), and
+# nothing else.  Run as a test: cmake -DLIB=<libvlib.so> -DNM=<nm>
+# -DHEADERS=<vlib.h;vlu.h> -P check_symbols.cmake
+cmake_minimum_required(VERSION 3.16)
+foreach(v LIB NM HEADERS)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "check_symbols: -D${v}=... is missing")
+  endif()
+endforeach()
+
+# what the headers declare: one declaration a line, "VL_API <type> <name>(..."
+set(expected "")
+foreach(h ${HEADERS})
+  file(STRINGS "${h}" decls REGEX "^[ \t]*VL_API[ \t]")
+  if(NOT decls)
+    message(FATAL_ERROR "check_symbols: ${h} declares nothing with VL_API")
+  endif()
+  foreach(d ${decls})
+    if(NOT d MATCHES "([A-Za-z_][A-Za-z0-9_]*)[ \t]*\\(")
+      message(FATAL_ERROR "check_symbols: cannot read the name in '${d}' (${h})")
+    endif()
+    set(name "${CMAKE_MATCH_1}")
+    if(NOT name MATCHES "^vlu?[A-Z][A-Za-z0-9]*$")
+      message(FATAL_ERROR "check_symbols: ${h} exports '${name}', not a vl*/vlu* name")
+    endif()
+    list(APPEND expected "${name}")
+  endforeach()
+endforeach()
+list(LENGTH expected n_decls)
+list(REMOVE_DUPLICATES expected)
+list(LENGTH expected n_names)
+if(NOT n_decls EQUAL n_names)
+  message(FATAL_ERROR "check_symbols: a name is declared with VL_API twice")
+endif()
+
+# what the library exports
+execute_process(COMMAND "${NM}" -D --defined-only "${LIB}"
+  OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "check_symbols: ${NM} -D --defined-only ${LIB} failed: ${err}")
+endif()
+string(REPLACE "\n" ";" lines "${out}")
+set(exported "")
+foreach(l ${lines})
+  # "<address> <type> <name>[@version]"
+  if(l MATCHES "^[0-9a-fA-F]* *([A-Za-z]) ([^ @]+)")
+    list(APPEND exported "${CMAKE_MATCH_2}")
+  endif()
+endforeach()
+if(NOT exported)
+  message(FATAL_ERROR "check_symbols: ${LIB} exports nothing")
+endif()
+
+set(missing ${expected})
+list(REMOVE_ITEM missing ${exported})
+set(extra ${exported})
+list(REMOVE_ITEM extra ${expected})
+list(LENGTH expected n_expected)
+list(LENGTH exported n_exported)
+if(missing OR extra)
+  list(JOIN missing " " missing)
+  list(JOIN extra " " extra)
+  message(FATAL_ERROR "check_symbols: ${LIB} exports ${n_exported} names, the headers declare "
+    "${n_expected}\n  declared, not exported: ${missing}\n  exported, not declared: ${extra}")
+endif()
+message(STATUS "check_symbols: ${n_exported} names exported, exactly those declared")
