@@ -1,0 +1,250 @@
+/*
+ * test_model_lazy.c - lazy evaluation (API.md semantics 3): a sample
+ * computes only what is needed, and the result equals running the whole
+ * program.
+ *
+ *   through the API   a program whose opacity depends on a chain
+ *                     (dataset -> vlMap -> field function) followed by
+ *                     an unrelated field function that counts its calls:
+ *                     voxelising VL_O alone gives the same opacity, bit
+ *                     for bit, as voxelising every field, and equals the
+ *                     chain computed here (tolerance 1e-12); voxelising
+ *                     VL_O or VL_G alone never calls the counting function,
+ *                     voxelising VL_R calls it once per point
+ *   the evaluator     the renderer's two passes (vlp_eval_world for VL_O,
+ *                     then vlp_eval_more for the rest) against one full
+ *                     evaluation, bit for bit (fields and normal), for a
+ *                     program whose second pass continues from the first
+ *                     and one where it must start again
+ */
+#include <stdatomic.h>
+
+#include "model_util.h"
+#include "model/eval.h"
+#include "model/plan.h"
+#include "model/sweep.h"
+
+#define N 9
+
+static atomic_int n_counted;
+
+/* O from the chain: 0.5 KA + 0.1 F */
+static void opacity(vlvector p, void *misc)
+{
+    (void)p;
+    (void)misc;
+    vlSet(VL_O, 0.5 * vlField(VL_KA) + 0.1 * vlField(VL_F));
+}
+
+static void counted(vlvector p, void *misc)
+{
+    (void)misc;
+    atomic_fetch_add(&n_counted, 1);
+    vlSet(VL_R, p[1]);
+}
+
+/* the dataset: 4 x 3 x 2 doubles, i + 2 j + 3 k; the ramp: F 0 -> 0, 6 -> 1 */
+static double ds_value(int i, int j, int k) { return i + 2.0 * j + 3.0 * k; }
+static double ramp_rec[] = {0, 0, 6, 1};
+
+/* the chain's opacity at p, computed from the definitions */
+static double chain_o(const double p[3])
+{
+    double x = mu_clamp(p[0] * 4 - 0.5, 0, 3), y = mu_clamp(p[1] * 3 - 0.5, 0, 2), z = mu_clamp(p[2] * 2 - 0.5, 0, 1);
+    double f = x + 2 * y + 3 * z;                     /* trilinear reproduces the linear data */
+    double ka = mu_clamp(f / 6, 0, 1);
+    return 0.5 * ka + 0.1 * f;
+}
+
+/* One scene of the chain program voxelising `fields` into out; returns
+ * the counting function's calls. */
+static int chain_scene(vlint fields, const char *ds, const char *out)
+{
+    atomic_store(&n_counted, 0);
+    mu_begin();
+    vlLoad(1, (char *)ds);
+    vlMapping(1, VL_RAMP, 1, 2, ramp_rec);
+    assert_vlerror(ERR_OK);
+    mu_vox_unit(fields, N, out);
+    vlObject();
+    vlDataset(VL_F, 1, VL_FALSE);
+    vlMap(VL_KA, VL_F, 1, 1);
+    vlFunction(VL_O, opacity, NULL);
+    vlFunction(VL_R, counted, NULL);
+    vlSet(VL_G, 0.25);
+    vlEnd();
+    mu_finish();
+    return atomic_load(&n_counted);
+}
+
+static void test_api(void **state)
+{
+    (void)state;
+    int dim[3] = {4, 3, 2};
+    double v[24];
+    for (int k = 0; k < 2; k++)
+        for (int j = 0; j < 3; j++)
+            for (int i = 0; i < 4; i++)
+                v[(k * 3 + j) * 4 + i] = ds_value(i, j, k);
+    const char *ds = vlt_path("chain.vlb"), *fo = vlt_path("lazy_o.vlb"), *fg = vlt_path("lazy_g.vlb");
+    const char *fr = vlt_path("lazy_r.vlb"), *fall = vlt_path("lazy_all.vlb");
+    mu_write_vlb(ds, dim, 1, VL_DOUBLE, v, NULL);
+
+    assert_int_equal(chain_scene(VL_O, ds, fo), 0);
+    assert_int_equal(chain_scene(VL_G, ds, fg), 0);
+    assert_int_equal(chain_scene(VL_R, ds, fr), N * N * N);
+    int all = chain_scene(VLS_ALLFIELDS, ds, fall);
+    assert_int_equal(all, N * N * N);
+
+    mu_vlb ro, rg, ra;
+    mu_vlb_read(fo, &ro);
+    mu_vlb_read(fg, &rg);
+    mu_vlb_read(fall, &ra);
+    assert_int_equal(ra.k, 10);
+    for (int k = 0; k < N; k++)
+        for (int j = 0; j < N; j++)
+            for (int i = 0; i < N; i++) {
+                double p[3] = {mu_coord(0, 1, N, i), mu_coord(0, 1, N, j), mu_coord(0, 1, N, k)};
+                double o = mu_at(&ro, i, j, k, 0);
+                MU_NEAR(o, mu_at(&ra, i, j, k, 0), 0, "O alone vs all fields, p (%g %g %g)", p[0], p[1], p[2]);
+                MU_NEAR(o, chain_o(p), 1e-12, "O of the chain, p (%g %g %g)", p[0], p[1], p[2]);
+                MU_NEAR(mu_at(&rg, i, j, k, 0), 0.25, 0, "G alone, p (%g %g %g)", p[0], p[1], p[2]);
+                MU_NEAR(mu_at(&ra, i, j, k, 1), p[1], 0, "R, p (%g %g %g)", p[0], p[1], p[2]);
+            }
+    mu_vlb_free(&ro);
+    mu_vlb_free(&rg);
+    mu_vlb_free(&ra);
+}
+
+/* ---- the evaluator's two passes --------------------------------------------------- */
+
+typedef struct bench {
+    vls_object *o;
+    vld_store *store;
+    vld_dataset ds;
+    vls_mapping *ramp;
+} bench;
+
+static vlp_op *push(vls_object *o, vlp_kind kind, int fields)
+{
+    vlp_op *op = VL_PUSH(o->ops, o->n_ops, o->cap_ops);
+    assert_non_null(op);
+    op->kind = kind;
+    op->fields = fields;
+    op->filter = (vld_filter){VL_LINEAR, 0, 0};
+    return op;
+}
+
+static void bench_init(bench *b)
+{
+    vls_settings set = {.toggles = VL_DATASETNORMALS, .step = 1, .step_ref = 1,
+                        .nbhd = {0.01, 0.01, 0.01}, .render_type = VL_DVR,
+                        .filter = {VL_LINEAR, 0, 0}};
+    b->o = vls_object_new(&set);
+    assert_non_null(b->o);
+    vl_mat_identity(&b->o->m);
+    vl_mat_identity(&b->o->inv);
+    for (int a = 0; a < 3; a++) {
+        b->o->dlo[a] = 0, b->o->dhi[a] = 1;
+        b->o->lo[a] = 0, b->o->hi[a] = 1;
+    }
+    int dim[3] = {4, 3, 2};
+    assert_int_equal(vld_store_new(&b->store, dim, 1, VL_DOUBLE), ERR_OK);
+    double *v = b->store->data;
+    for (int k = 0; k < 2; k++)
+        for (int j = 0; j < 3; j++)
+            for (int i = 0; i < 4; i++)
+                v[(k * 3 + j) * 4 + i] = ds_value(i, j, k) * (1 + 0.1 * i * j);   /* curved: a real gradient */
+    vld_dataset_init(&b->ds, b->store, 0);
+    assert_int_equal(vlp_mapping_make(VL_RAMP, 1, 2, ramp_rec, &b->ramp), ERR_OK);
+}
+
+static void bench_free(bench *b)
+{
+    vls_object_free(b->o);
+    vld_store_release(b->store);
+    vls_mapping_free(b->ramp);
+}
+
+/* full evaluation vs opacity first and the rest after, at a grid of points */
+static void compare_passes(const vls_object *o, int *calls_first)
+{
+    int all = VLS_ALLFIELDS | VLS_NORMAL;
+    for (int k = 0; k < 6; k++)
+        for (int j = 0; j < 6; j++)
+            for (int i = 0; i < 6; i++) {
+                double x[3] = {mu_coord(0.01, 0.99, 6, i), mu_coord(0.01, 0.99, 6, j), mu_coord(0.01, 0.99, 6, k)};
+                vlp_sample full, lazy;
+                assert_true(vlp_eval_world(&full, o, x, all));
+                int before = atomic_load(&n_counted);
+                assert_true(vlp_eval_world(&lazy, o, x, VL_O));
+                *calls_first += atomic_load(&n_counted) - before;
+                MU_NEAR(lazy.f[0], full.f[0], 0, "first pass O at (%g %g %g)", x[0], x[1], x[2]);
+                vlp_eval_more(&lazy, VL_O, all);
+                for (int f = 0; f < VLS_NFIELDS; f++)
+                    MU_NEAR(lazy.f[f], full.f[f], 0, "field %d at (%g %g %g)", f, x[0], x[1], x[2]);
+                for (int a = 0; a < 3; a++)
+                    MU_NEAR(lazy.n[a], full.n[a], 0, "normal %d at (%g %g %g)", a, x[0], x[1], x[2]);
+            }
+}
+
+static void test_two_passes(void **state)
+{
+    (void)state;
+    vlInit();                                         /* callbacks need a live library */
+    atomic_store(&n_counted, 0);
+
+    /* continuing: dataset F, its normal, KA = ramp(F), O from both, then
+     * R (counted) and G, which only the second pass needs */
+    bench b;
+    bench_init(&b);
+    vlp_op *op = push(b.o, VLP_DATASET, VL_F);
+    op->ds = &b.ds;
+    push(b.o, VLP_ESTIMATE_NORMAL, 0);
+    op = push(b.o, VLP_MAP, VL_KA);
+    op->map = b.ramp, op->src = 9, op->j = 0;
+    op = push(b.o, VLP_FUNCTION, VL_O);
+    op->fn = opacity;
+    op = push(b.o, VLP_FUNCTION, VL_R);
+    op->fn = counted;
+    op = push(b.o, VLP_SET, VL_G);
+    op->c = 0.25;
+    assert_true(vlp_analyse(b.o));
+    assert_true(b.o->an->cont);                       /* the case this program is for */
+    int first_calls = 0;
+    compare_passes(b.o, &first_calls);
+    assert_int_equal(first_calls, 0);                 /* the first pass never ran R's function */
+    bench_free(&b);
+
+    /* starting again: R = 0.2, G = ramp(R), R = 0.9, O = ramp(R); the second
+     * pass needs the first R, which the first pass overwrote */
+    bench_init(&b);
+    op = push(b.o, VLP_SET, VL_R);
+    op->c = 0.2 * 6;
+    op = push(b.o, VLP_MAP, VL_G);
+    op->map = b.ramp, op->src = 1, op->j = 0;
+    op = push(b.o, VLP_SET, VL_R);
+    op->c = 0.9 * 6;
+    op = push(b.o, VLP_MAP, VL_O);
+    op->map = b.ramp, op->src = 1, op->j = 0;
+    assert_true(vlp_analyse(b.o));
+    assert_false(b.o->an->cont);
+    compare_passes(b.o, &first_calls);
+    vlp_sample s;
+    double x[3] = {0.5, 0.5, 0.5};
+    assert_true(vlp_eval_world(&s, b.o, x, VL_O));
+    vlp_eval_more(&s, VL_O, VLS_ALLFIELDS | VLS_NORMAL);
+    MU_NEAR(s.f[2], 0.2, 1e-12, "G after both passes");
+    MU_NEAR(s.f[0], 0.9, 1e-12, "O after both passes");
+    bench_free(&b);
+    vlEnd();
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_teardown(test_api, mu_reset),
+        cmocka_unit_test_teardown(test_two_passes, mu_reset),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
