@@ -4,12 +4,14 @@
  * scene renders and voxelises it, then frees it with its resources;
  * closing the top block frees the top's resources.
  */
+#include <stdio.h>
 #include <stdlib.h>
 
 #include "api/api.h"
 #include "model/program.h"
 #include "model/eval.h"
 #include "render/render.h"
+#include "parallel/parallel.h"
 
 VL_API void vlInit(void)
 {
@@ -18,6 +20,7 @@ VL_API void vlInit(void)
         return;
     }
     vla_g = (vla_state){.live = 1, .debug = getenv("VL_DEBUG") != NULL};
+    vlt_init();   /* a process MPI started meets its parent or slaves */
     vla_ok();
 }
 
@@ -87,11 +90,24 @@ static void end_scene(void)
     } else if ((render || s->n_vox) && !vls_prepare(s)) {
         vla_fail(VLA_vlEnd, ERR_BADPARAMS, "an object's transforms are singular");
     } else {
-        for (int i = 0; i < s->n_vox && err == ERR_OK; i++)
-            err = vlp_voxelize(s, &s->vox[i], why);
-        if (err == ERR_OK && render)
-            err = vlr_render(s, why);
-        if (err == ERR_OK)
+        /* a lost slave (ERR_PVM) loses nothing: its work was done here, so
+         * the remaining jobs still run; it is reported at the end */
+        vlenum pvm = ERR_OK;
+        char pvm_why[VLI_WHY] = "";
+        for (int i = 0; i <= s->n_vox && err == ERR_OK; i++) {
+            if (i < s->n_vox)
+                err = vlp_voxelize(s, &s->vox[i], why);
+            else if (render)
+                err = vlr_render(s, why);
+            if (err == ERR_PVM) {
+                pvm = err;
+                snprintf(pvm_why, sizeof pvm_why, "%s", why);
+                err = ERR_OK;
+            }
+        }
+        if (err == ERR_OK && pvm != ERR_OK)
+            vla_fail(VLA_vlEnd, pvm, "%s", pvm_why);
+        else if (err == ERR_OK)
             vla_ok();
         else
             vla_fail(VLA_vlEnd, err, "%s", why);
@@ -113,6 +129,7 @@ VL_API void vlEnd(void)
         end_scene();
     } else {
         vls_res_free(&vla_g.top);
+        vlt_finish();
         vla_g.live = 0;
         vla_ok();
     }

@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "model/eval.h"
+#include "parallel/parallel.h"
 
 typedef struct vox_job {
     const vls_scene *s;
@@ -92,6 +93,23 @@ static void slab(void *ctx, int k, int worker)
         }
 }
 
+typedef struct slabs_ctx { vox_job *j; int k0; } slabs_ctx;
+
+static void one_slab(void *ctx, int k, int worker)
+{
+    const slabs_ctx *c = ctx;
+    slab(c->j, c->k0 + k, worker);
+}
+
+/* Slabs first .. first+count-1, on every core. */
+static vlenum slabs_run(void *ctx, int first, int count, char why[VLI_WHY])
+{
+    slabs_ctx c = {ctx, first};
+    (void)why;
+    vl_parallel_for(count, vl_thread_count(), one_slab, &c);
+    return ERR_OK;
+}
+
 vlenum vlp_voxelize(const vls_scene *s, const vlvoxelize *vz, char why[VLI_WHY])
 {
     vox_job j = {.s = s, .vz = vz, .size = vli_type_size(vz->type)};
@@ -105,7 +123,13 @@ vlenum vlp_voxelize(const vls_scene *s, const vlvoxelize *vz, char why[VLI_WHY])
         snprintf(why, VLI_WHY, "no memory for %d x %d x %d voxels", vz->dim[0], vz->dim[1], vz->dim[2]);
         return ERR_INSUFFICIENTMEMORY;
     }
-    vl_parallel_for(vz->dim[2], vl_thread_count(), slab, &j);
+    /* the slabs are the items shared among processes */
+    vlt_work w = {vz->dim[2], 0, (size_t)vz->dim[0] * vz->dim[1] * j.size * j.k, slabs_run, j.out, &j};
+    vlenum e = vlt_share(&w, why);
+    if (!vlt_is_parent() || (e != ERR_OK && e != ERR_PVM)) {
+        vl_free(j.out);
+        return e;   /* only the parent writes (API.md vlIsParent) */
+    }
 
     vli_vlb h = {.k = j.k, .type = vz->type, .endian = vz->endian, .has_cell = 1, .has_range = 1};
     for (int a = 0; a < 3; a++) {
@@ -119,7 +143,7 @@ vlenum vlp_voxelize(const vls_scene *s, const vlvoxelize *vz, char why[VLI_WHY])
     h.max = is_float ? vz->max : j.hi;
     h.nmin = vz->min;
     h.nmax = vz->max;
-    vlenum err = vli_vlb_write(vz->filename, &h, j.out, why);
+    vlenum we = vli_vlb_write(vz->filename, &h, j.out, why);
     vl_free(j.out);
-    return err;
+    return we != ERR_OK ? we : e;
 }

@@ -1,15 +1,13 @@
 /*
- * parallel.c - vlParallel and vlIsParent.  This build has no message-
- * passing layer: vlParallel validates its arguments and reports ERR_PVM
- * (API.md: the layer is not there), rendering stays local, and every
- * program is the parent.
+ * parallel.c - vlParallel and vlIsParent (the layer is in mpi.c, or
+ * local.c in a build without MPI).
  */
 #include "api/api.h"
+#include "parallel/parallel.h"
 
 VL_API void vlParallel(vlstring machine, vlstring filename, vlint argc, vlstring *argv, vlint nice, vlint tasks)
 {
     VLA_ENTER(vlParallel);
-    (void)nice;
     /* API.md vlParallel: tasks < 1 or a NULL string -> ERR_BADPARAMS */
     if (!machine || !filename)
         VLA_FAIL(vlParallel, ERR_BADPARAMS, "NULL %s", machine ? "program" : "machine");
@@ -20,12 +18,22 @@ VL_API void vlParallel(vlstring machine, vlstring filename, vlint argc, vlstring
     for (int i = 0; i < argc; i++)
         if (!argv[i])
             VLA_FAIL(vlParallel, ERR_BADPARAMS, "argv[%d] is NULL", i);
-    VLA_FAIL(vlParallel, ERR_PVM, "this vlib was built without MPI: rendering stays local");
+    /* API.md vlParallel: in a slave it does nothing, so parent and slaves
+     * run the same program */
+    if (!vlt_is_parent()) {
+        vla_ok();
+        return;
+    }
+    char why[VLI_WHY] = "";
+    vlenum e = vlt_spawn(machine, filename, argc, argv, nice, tasks, why);
+    if (e != ERR_OK)
+        VLA_FAIL(vlParallel, e, "%s on %s: %s", filename, machine, why);
+    vla_ok();
 }
 
 VL_API vlbool vlIsParent(void)
 {
     VLA_ENTER_R(vlIsParent, VL_TRUE);
     vla_ok();
-    return VL_TRUE;
+    return vlt_is_parent() ? VL_TRUE : VL_FALSE;
 }

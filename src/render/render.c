@@ -15,6 +15,7 @@
 
 #include "render/render.h"
 #include "render/trace.h"
+#include "parallel/parallel.h"
 
 /* Reflections nest at most this deep whatever vlRayDepth says: each level
  * costs every worker a set of streams. */
@@ -113,6 +114,7 @@ typedef struct image_job {
     const vlr_ctx *c;
     unsigned char *px;
     int ss;
+    vlr_job rect;                 /* the pixels to render (vlWindow) */
 } image_job;
 
 static unsigned char quantise(double v)
@@ -143,6 +145,19 @@ static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
         }
 }
 
+/* Rows first .. first+count-1 of the rendered rectangle. */
+static vlenum rows_run(void *ctx, int first, int count, char why[VLI_WHY])
+{
+    const image_job *j = ctx;
+    vlr_job band = j->rect;
+    band.y0 = j->rect.y0 + first;
+    band.y1 = band.y0 + count;
+    vlenum e = vlr_run(&band);
+    if (e != ERR_OK)
+        snprintf(why, VLI_WHY, "no memory for the render workers");
+    return e;
+}
+
 static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
 {
     const vls_scene *s = c->s;
@@ -156,20 +171,28 @@ static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
         snprintf(why, VLI_WHY, "no memory for a %d x %d image", s->w, s->h);
         return ERR_INSUFFICIENTMEMORY;
     }
-    image_job ij = {c, px, s->ss > 0 ? s->ss : 1};
-    vlr_job job = {c, 0, 0, s->w, s->h, image_tile, &ij, "rendering"};
+    image_job ij = {c, px, s->ss > 0 ? s->ss : 1, {c, 0, 0, s->w, s->h, image_tile, NULL, "rendering"}};
+    ij.rect.arg = &ij;
     if (s->has_window) {
         /* API.md vlWindow: the ordered corners, clipped to the image */
-        job.x0 = s->window[0] > 0 ? s->window[0] : 0;
-        job.y0 = s->window[1] > 0 ? s->window[1] : 0;
-        job.x1 = s->window[2] < s->w - 1 ? s->window[2] + 1 : s->w;
-        job.y1 = s->window[3] < s->h - 1 ? s->window[3] + 1 : s->h;
+        ij.rect.x0 = s->window[0] > 0 ? s->window[0] : 0;
+        ij.rect.y0 = s->window[1] > 0 ? s->window[1] : 0;
+        ij.rect.x1 = s->window[2] < s->w - 1 ? s->window[2] + 1 : s->w;
+        ij.rect.y1 = s->window[3] < s->h - 1 ? s->window[3] + 1 : s->h;
     }
-    vlenum e = vlr_run(&job);
-    if (e != ERR_OK)
-        snprintf(why, VLI_WHY, "no memory for the render workers");
-    else
-        e = vli_image_write(s->image, s->w, s->h, 3, 8, px, why);
+    /* the rows are the items shared among processes (full rows: one byte
+     * range each); one process renders them all in one go */
+    size_t row = 3 * (size_t)s->w;
+    vlt_work w = {ij.rect.x1 > ij.rect.x0 && ij.rect.y1 > ij.rect.y0 ? ij.rect.y1 - ij.rect.y0 : 0,
+                  (size_t)ij.rect.y0 * row, row, rows_run, px, &ij};
+    vlenum e = vlt_share(&w, why);
+    /* only the parent writes (API.md vlIsParent); a lost slave (ERR_PVM)
+     * left a complete image, which is written too */
+    if ((e == ERR_OK || e == ERR_PVM) && vlt_is_parent()) {
+        vlenum we = vli_image_write(s->image, s->w, s->h, 3, 8, px, why);
+        if (we != ERR_OK)
+            e = we;
+    }
     vl_free(px);
     return e;
 }
@@ -184,8 +207,11 @@ vlenum vlr_render(const vls_scene *s, char why[VLI_WHY])
     vlenum e = ERR_OK;
     if (s->has_camera && s->image)
         e = render_image(&c, why);
-    if (e == ERR_OK)
-        e = vlr_textures(&c, why);
+    if ((e == ERR_OK || e == ERR_PVM) && vlt_is_parent()) {
+        vlenum te = vlr_textures(&c, why);   /* texture maps are made by the parent alone */
+        if (te != ERR_OK)
+            e = te;
+    }
     vlr_ctx_free(&c);
     return e;
 }
