@@ -302,7 +302,8 @@ VL_API void vlDirectionalLight(vlfloat dx, vlfloat dy, vlfloat dz, vlfloat r, vl
 /* ---- Output ----------------------------------------------------------- */
 
 VL_API void vlCamera(vlcamera *camera);            /* 2: last wins, copied; ERR_BADPARAMS NULL, degenerate vectors, bad distance, viewport or type */
-VL_API void vlImage(vlstring filename, vlfloat aspect, vlint w, vlint h); /* 2: suffix picks the format (.ppm; .png .pgm .bmp .tga .jpg); ERR_BADPARAMS non-positive or NULL */
+VL_API void vlImage(vlstring filename, vlfloat aspect, vlint w, vlint h); /* 2: suffix picks the format (.ppm; .png .pgm .bmp .tga .jpg; .pfm float); ERR_BADPARAMS non-positive or NULL */
+VL_API void vlImageFormat(vlint bits, vlbool alpha); /* 2 (addition): 8 or 16 bits a channel (16: .png .ppm .pgm), alpha where the background shows through (.png .tga .bmp); a .pfm image is float RGB whatever this says; ERR_BADPARAMS bits not 8 or 16 */
 VL_API void vlSuperSample(vlint s);                /* 2: s x s rays per pixel; ERR_BADPARAMS s < 1 */
 VL_API void vlWindow(vlint x1, vlint y1, vlint x2, vlint y2); /* 2: render only this pixel rectangle (inclusive, either order) */
 VL_API void vlRenderTexture(vlenum type, vlstring filename, vlenum bpp, vlint w, vlint h); /* 3: distance map from an intermediate surface; ERR_BADPARAMS */

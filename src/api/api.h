@@ -64,7 +64,7 @@
     X(vlToggle, VLA_S2) X(vlStepSize, VLA_S2) X(vlRayDepth, VLA_S2)            \
     X(vlBackground, VLA_S2) X(vlParallel, VLA_S1) X(vlIsParent, VLA_S7)        \
     X(vlAmbient, VLA_S2) X(vlPointLight, VLA_S2) X(vlDirectionalLight, VLA_S2) \
-    X(vlCamera, VLA_S2) X(vlImage, VLA_S2) X(vlSuperSample, VLA_S2)            \
+    X(vlCamera, VLA_S2) X(vlImage, VLA_S2) X(vlImageFormat, VLA_S2) X(vlSuperSample, VLA_S2)            \
     X(vlWindow, VLA_S2) X(vlRenderTexture, VLA_S3) X(vlVoxelize, VLA_S2)
 
 typedef enum vla_cmd {

@@ -67,6 +67,16 @@ VL_API void vlImage(vlstring filename, vlfloat aspect, vlint w, vlint h)
     vla_ok();
 }
 
+VL_API void vlImageFormat(vlint bits, vlbool alpha)
+{
+    VLA_ENTER(vlImageFormat);
+    if (bits != 8 && bits != 16)
+        VLA_FAIL(vlImageFormat, ERR_BADPARAMS, "%d bits a channel: 8 or 16", bits);
+    vla_g.scene->image_bits = bits;
+    vla_g.scene->image_alpha = alpha != 0;
+    vla_ok();
+}
+
 VL_API void vlSuperSample(vlint s)
 {
     VLA_ENTER(vlSuperSample);

@@ -94,6 +94,7 @@ vls_scene *vls_scene_new(void)
     s->set.filter = (vld_filter){VL_LINEAR, 0, 0};
     s->ray_depth = 2;
     s->ss = 1;
+    s->image_bits = 8;
     /* no vlAmbient: no ambient light (the chapter's programs all set one) */
     return s;
 }

@@ -128,6 +128,8 @@ typedef struct vls_scene {
     char *image;                      /* NULL: no vlImage */
     double aspect;
     int w, h;
+    int image_bits;                   /* vlImageFormat: 8 or 16 a channel */
+    int image_alpha;                  /* vlImageFormat: an alpha channel */
     int ss;                           /* super-sampling */
     int has_window;
     int window[4];                    /* x1 y1 x2 y2, ordered (x1 <= x2, y1 <= y2) */

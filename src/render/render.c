@@ -11,7 +11,9 @@
  */
 #include <math.h>
 #include <stdio.h>
+#include <stdint.h>
 #include <string.h>
+#include <strings.h>
 
 #include "render/render.h"
 #include "render/trace.h"
@@ -114,12 +116,32 @@ typedef struct image_job {
     const vlr_ctx *c;
     unsigned char *px;
     int ss;
+    int channels, bits, alpha, pfm;   /* the encoding (vlImageFormat, .pfm) */
+    size_t bpp;                       /* bytes a pixel */
     vlr_job rect;                 /* the pixels to render (vlWindow) */
 } image_job;
 
-static unsigned char quantise(double v)
+static double unit(double v) { return v > 0 ? (v < 1 ? v : 1) : 0; }
+
+/* One pixel in the image's encoding: c the colour composited over the
+ * background, or (with alpha) the colour itself and its coverage a. */
+static void encode(const image_job *j, unsigned char *p, const double c[3], double a)
 {
-    return (unsigned char)(v > 0 ? (v < 1 ? v * 255 + 0.5 : 255) : 0);
+    double v[4] = {c[0], c[1], c[2], a};
+    if (j->alpha && a > 0)
+        for (int k = 0; k < 3; k++)
+            v[k] /= a;   /* straight (not premultiplied) colour, as PNG stores it */
+    for (int k = 0; k < j->channels; k++) {
+        if (j->pfm) {
+            float f = (float)v[k];
+            memcpy(p + 4 * k, &f, sizeof f);
+        } else if (j->bits == 16) {
+            uint16_t q = (uint16_t)(unit(v[k]) * 65535 + 0.5);
+            memcpy(p + 2 * k, &q, sizeof q);
+        } else {
+            p[k] = (unsigned char)(unit(v[k]) * 255 + 0.5);
+        }
+    }
 }
 
 static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
@@ -129,7 +151,7 @@ static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
     int ss = j->ss;
     for (int y = y0; y < y1; y++)
         for (int x = x0; x < x1; x++) {
-            double acc[3] = {0, 0, 0};
+            double acc[3] = {0, 0, 0}, cover = 0;
             for (int sy = 0; sy < ss; sy++)
                 for (int sx = 0; sx < ss; sx++) {
                     vlr_ray r;
@@ -137,11 +159,12 @@ static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
                     vlr_camera_ray(&c->cam, x + (sx + 0.5) / ss, y + (sy + 0.5) / ss, &r);
                     vlr_trace(w, &r, 0, -1, rgb, &a);
                     for (int k = 0; k < 3; k++)
-                        acc[k] += rgb[k] + (1 - a) * c->bg[k];
+                        acc[k] += rgb[k] + (j->alpha ? 0 : (1 - a) * c->bg[k]);
+                    cover += a;
                 }
-            unsigned char *p = j->px + 3 * ((size_t)y * (size_t)c->cam.w + (size_t)x);
             for (int k = 0; k < 3; k++)
-                p[k] = quantise(acc[k] / (ss * ss));
+                acc[k] /= ss * ss;
+            encode(j, j->px + j->bpp * ((size_t)y * (size_t)c->cam.w + (size_t)x), acc, cover / (ss * ss));
         }
 }
 
@@ -161,8 +184,17 @@ static vlenum rows_run(void *ctx, int first, int count, char why[VLI_WHY])
 static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
 {
     const vls_scene *s = c->s;
-    size_t n;
-    if (!vl_mul_size((size_t)s->w * (size_t)s->h, 3, &n)) {
+    size_t n, len = strlen(s->image);
+    image_job ij = {c, NULL, s->ss > 0 ? s->ss : 1, 3, s->image_bits, s->image_alpha, 0, 0,
+                    {c, 0, 0, s->w, s->h, image_tile, NULL, "rendering"}};
+    ij.rect.arg = &ij;
+    /* the encoding: a .pfm suffix is float RGB; otherwise vlImageFormat */
+    ij.pfm = len >= 4 && !strcasecmp(s->image + len - 4, ".pfm");
+    if (ij.pfm)
+        ij.alpha = 0;
+    ij.channels = ij.alpha ? 4 : 3;
+    ij.bpp = (size_t)ij.channels * (ij.pfm ? sizeof(float) : (size_t)ij.bits / 8);
+    if (!vl_mul_size((size_t)s->w * (size_t)s->h, ij.bpp, &n)) {
         snprintf(why, VLI_WHY, "image %d x %d is too large", s->w, s->h);
         return ERR_INSUFFICIENTMEMORY;
     }
@@ -171,8 +203,7 @@ static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
         snprintf(why, VLI_WHY, "no memory for a %d x %d image", s->w, s->h);
         return ERR_INSUFFICIENTMEMORY;
     }
-    image_job ij = {c, px, s->ss > 0 ? s->ss : 1, {c, 0, 0, s->w, s->h, image_tile, NULL, "rendering"}};
-    ij.rect.arg = &ij;
+    ij.px = px;
     if (s->has_window) {
         /* API.md vlWindow: the ordered corners, clipped to the image */
         ij.rect.x0 = s->window[0] > 0 ? s->window[0] : 0;
@@ -182,14 +213,15 @@ static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
     }
     /* the rows are the items shared among processes (full rows: one byte
      * range each); one process renders them all in one go */
-    size_t row = 3 * (size_t)s->w;
+    size_t row = ij.bpp * (size_t)s->w;
     vlt_work w = {ij.rect.x1 > ij.rect.x0 && ij.rect.y1 > ij.rect.y0 ? ij.rect.y1 - ij.rect.y0 : 0,
                   (size_t)ij.rect.y0 * row, row, rows_run, px, &ij};
     vlenum e = vlt_share(&w, why);
     /* only the parent writes (API.md vlIsParent); a lost slave (ERR_PVM)
      * left a complete image, which is written too */
     if ((e == ERR_OK || e == ERR_PVM) && vlt_is_parent()) {
-        vlenum we = vli_image_write(s->image, s->w, s->h, 3, 8, px, why);
+        vlenum we = ij.pfm ? vli_pfm_write(s->image, s->w, s->h, (const float *)px, why)
+                           : vli_image_write(s->image, s->w, s->h, ij.channels, ij.bits, px, why);
         if (we != ERR_OK)
             e = we;
     }
