@@ -45,6 +45,9 @@ vlenum vli_vlb_write(const char *path, const vli_vlb *h, const void *data, char 
 vlenum vli_image_write(const char *path, int w, int h, int channels, int bits,
                        const void *pixels, char why[VLI_WHY]);
 
+/* Write a w x h float RGB image (row 0 at the top) as PFM, atomically. */
+vlenum vli_pfm_write(const char *path, int w, int h, const float *rgb, char why[VLI_WHY]);
+
 /* Size in bytes of one value of a voxel type; 0 for an unknown type. */
 size_t vli_type_size(vlenum type);
 
