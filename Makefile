@@ -10,7 +10,7 @@ OUT     ?= out
 JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
 WERROR  ?= ON
 
-DEBS_BUILD = cmake make gcc g++ pkg-config libstb-dev libcmocka-dev
+DEBS_BUILD = cmake make gcc g++ pkg-config libstb-dev libcmocka-dev libopenmpi-dev openmpi-bin
 DEBS_BENCH = python3 python3-numpy
 
 .PHONY: all build run check bench deps deps-bench clean
