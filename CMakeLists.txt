@@ -35,6 +35,26 @@ if(VLIB_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
+# ==== fuzzing (fuzz/) ==================================== begin of block ====
+# VLIB_FUZZ=ON (clang only) instruments everything built here for libFuzzer
+# (coverage) with AddressSanitizer and UndefinedBehaviorSanitizer, and
+# adds the fuzz targets, their seed corpora and their ctest runs (label
+# fuzz).  Shared libraries link the sanitizer runtime dynamically: clang
+# leaves it out of them, and vlib_shared is linked with --no-undefined.
+option(VLIB_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
+if(VLIB_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "VLIB_FUZZ needs clang: -DCMAKE_C_COMPILER=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined
+                   $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,SHARED_LIBRARY>:-shared-libasan>)
+  enable_testing()
+  add_subdirectory(fuzz)
+endif()
+# ==== fuzzing (fuzz/) ====================================== end of block ====
+
 find_package(Threads REQUIRED)
 find_package(PkgConfig)
 find_library(M_LIB m)
@@ -50,6 +70,54 @@ endif()
 if(NOT VLIB_HAVE_STB)
   message(STATUS "vlib: stb not found (libstb-dev): images other than PPM/PGM are left out")
 endif()
+
+# ==== volume formats (src/io) ========================== begin of block ====
+# NIfTI, NRRD and compressed MetaImage.  Found by hand, not through NIFTIConfig.cmake or
+# TeemConfig.cmake: Debian's copies name files that are not installed.  The
+# definitions are directory-wide so that tests and tools see what was built
+# in; the libraries go into VLIB_LINK by full path, so the exported targets
+# and vlib.pc need nothing more from a consumer.
+set(VLIB_OPTIONAL_LINK "")
+set(VLIB_OPTIONAL_PC "")
+find_package(ZLIB)
+set(VLIB_HAVE_ZLIB ${ZLIB_FOUND})
+if(VLIB_HAVE_ZLIB)
+  add_compile_definitions(VLIB_HAVE_ZLIB=1)
+  include_directories(SYSTEM ${ZLIB_INCLUDE_DIRS})
+else()
+  message(STATUS "vlib: zlib not found (zlib1g-dev): compressed MetaImage and .nii.gz are left out")
+endif()
+find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti)
+find_library(NIFTI2_LIB nifti2)
+find_library(ZNZ_LIB znz)
+if(NIFTI_INCLUDE_DIR AND NIFTI2_LIB AND ZNZ_LIB AND VLIB_HAVE_ZLIB)
+  set(VLIB_HAVE_NIFTI ON)
+  # znzlib.h declares its gzip members only with HAVE_ZLIB, as the library was built
+  add_compile_definitions(VLIB_HAVE_NIFTI=1 HAVE_ZLIB=1)
+  include_directories(SYSTEM ${NIFTI_INCLUDE_DIR})
+  list(APPEND VLIB_OPTIONAL_LINK ${NIFTI2_LIB} ${ZNZ_LIB})
+  string(APPEND VLIB_OPTIONAL_PC " -lnifti2 -lznz")
+else()
+  set(VLIB_HAVE_NIFTI OFF)
+  message(STATUS "vlib: nifticlib not found (libnifti2-dev, zlib1g-dev): NIfTI volumes are left out")
+endif()
+find_path(TEEM_INCLUDE_DIR teem/nrrd.h)
+find_library(TEEM_LIB teem PATH_SUFFIXES Teem-1.12.0)
+if(TEEM_INCLUDE_DIR AND TEEM_LIB)
+  set(VLIB_HAVE_TEEM ON)
+  add_compile_definitions(VLIB_HAVE_TEEM=1)
+  include_directories(SYSTEM ${TEEM_INCLUDE_DIR})
+  list(APPEND VLIB_OPTIONAL_LINK ${TEEM_LIB})
+  string(APPEND VLIB_OPTIONAL_PC " -lteem")
+else()
+  set(VLIB_HAVE_TEEM OFF)
+  message(STATUS "vlib: teem not found (libteem-dev): NRRD volumes are left out")
+endif()
+if(VLIB_HAVE_ZLIB)
+  list(APPEND VLIB_OPTIONAL_LINK ${ZLIB_LIBRARIES})
+  string(APPEND VLIB_OPTIONAL_PC " -lz")
+endif()
+# ==== volume formats (src/io) ============================ end of block ====
 
 find_package(MPI COMPONENTS C)
 if(MPI_C_FOUND)
@@ -79,7 +147,7 @@ if(VLIB_HAVE_MPI)
   target_include_directories(vlib_objects PRIVATE ${MPI_C_INCLUDE_DIRS})
 endif()
 
-set(VLIB_LINK Threads::Threads)
+set(VLIB_LINK Threads::Threads ${VLIB_OPTIONAL_LINK})
 if(M_LIB)
   list(APPEND VLIB_LINK ${M_LIB})
 endif()
@@ -124,7 +192,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vlibConfigVersion.c
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vlibConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/vlibConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vlib)
-set(VLIB_PC_PRIVATE "-lpthread -lm")
+set(VLIB_PC_PRIVATE "-lpthread -lm${VLIB_OPTIONAL_PC}")
 set(VLIB_PC_REQUIRES_PRIVATE "")
 if(VLIB_HAVE_STB)
   set(VLIB_PC_REQUIRES_PRIVATE "stb")

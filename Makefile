@@ -10,10 +10,13 @@ OUT     ?= out
 JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
 WERROR  ?= ON
 
-DEBS_BUILD = cmake make gcc g++ pkg-config libstb-dev libcmocka-dev libopenmpi-dev openmpi-bin
+DEBS_BUILD = cmake make gcc g++ pkg-config libstb-dev libcmocka-dev \
+             libnifti2-dev libteem-dev zlib1g-dev libopenmpi-dev openmpi-bin
+# independent readers the io tests check vlib's readers against
+DEBS_CHECK = nifti-bin teem-apps python3 python3-numpy
 DEBS_BENCH = python3 python3-numpy
 
-.PHONY: all build run check bench deps deps-bench clean
+.PHONY: all build run check bench deps deps-check deps-bench clean
 
 all: build
 
@@ -33,6 +36,9 @@ endef
 deps:
 	$(call need_debs,$(DEBS_BUILD))
 
+deps-check: deps
+	$(call need_debs,$(DEBS_CHECK))
+
 deps-bench: deps
 	$(call need_debs,$(DEBS_BENCH))
 
@@ -42,7 +48,7 @@ $(BUILD)/CMakeCache.txt: | deps
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
-check: build
+check: deps-check build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 run: build

@@ -27,29 +27,50 @@ size_t vld_type_size(vlenum type)
     }
 }
 
-vlenum vld_store_new(vld_store **out, const int dim[3], int k, vlenum type)
+/* The bytes of X*Y*Z*k values of type into *n; 0 when a count is not
+ * positive, the type unknown or the product overflows. */
+static int store_bytes(const int dim[3], int k, vlenum type, size_t *n)
 {
-    size_t n = vld_type_size(type);
-    if (!n || k < 1 || !vl_mul_size(n, (size_t)k, &n))
-        return ERR_BADPARAMS;
+    *n = vld_type_size(type);
+    if (!*n || k < 1 || !vl_mul_size(*n, (size_t)k, n))
+        return 0;
     for (int a = 0; a < 3; a++)
-        if (dim[a] < 1 || !vl_mul_size(n, (size_t)dim[a], &n))
-            return ERR_BADPARAMS;
+        if (dim[a] < 1 || !vl_mul_size(*n, (size_t)dim[a], n))
+            return 0;
+    return 1;
+}
+
+vlenum vld_store_wrap(vld_store **out, const int dim[3], int k, vlenum type, void *data,
+                      size_t bytes)
+{
+    size_t n;
+    if (!store_bytes(dim, k, type, &n) || n != bytes)
+        return ERR_BADPARAMS;
     vld_store *s = vl_calloc(1, sizeof *s);
     if (!s)
         return ERR_INSUFFICIENTMEMORY;
-    s->data = vl_calloc(1, n);
-    if (!s->data) {
-        vl_free(s);
-        return ERR_INSUFFICIENTMEMORY;
-    }
     s->refs = 1;
     memcpy(s->dim, dim, sizeof s->dim);
     s->k = k;
     s->type = type;
+    s->data = data;
     s->bytes = n;
     *out = s;
     return ERR_OK;
+}
+
+vlenum vld_store_new(vld_store **out, const int dim[3], int k, vlenum type)
+{
+    size_t n;
+    if (!store_bytes(dim, k, type, &n))
+        return ERR_BADPARAMS;
+    void *data = vl_calloc(1, n);
+    if (!data)
+        return ERR_INSUFFICIENTMEMORY;
+    vlenum e = vld_store_wrap(out, dim, k, type, data, n);
+    if (e != ERR_OK)
+        vl_free(data);
+    return e;
 }
 
 void vld_store_retain(vld_store *s)
@@ -62,7 +83,7 @@ void vld_store_release(vld_store *s)
     if (!s || __atomic_sub_fetch(&s->refs, 1, __ATOMIC_ACQ_REL) != 0)
         return;
     if (s->mapped) {
-        /* the mapping began at the page holding the first value (vlb.c) */
+        /* the mapping began at the page holding the first value (io/raw.c) */
         size_t page = (size_t)sysconf(_SC_PAGESIZE);
         size_t lead = (size_t)((uintptr_t)s->data % page);
         munmap((char *)s->data - lead, s->bytes + lead);
@@ -72,8 +93,7 @@ void vld_store_release(vld_store *s)
     vl_free(s);
 }
 
-/* The value at index n (counted in values, channels included). */
-static double value_at(const vld_store *s, size_t n)
+double vld_store_value(const vld_store *s, size_t n)
 {
     switch (s->type) {
     case VL_UINT8: return ((const uint8_t *)s->data)[n];
@@ -93,7 +113,7 @@ double vld_voxel(const vld_dataset *d, int i, int j, int k)
     const vld_store *s = d->store;
     size_t n = (((size_t)k * (size_t)s->dim[1] + (size_t)j) * (size_t)s->dim[0] + (size_t)i)
                * (size_t)s->k + (size_t)d->channel;
-    return value_at(s, n);
+    return vld_store_value(s, n);
 }
 
 /* One loop per type: the whole store is read when a file has no range. */

@@ -26,7 +26,7 @@ typedef struct vld_store {
     vlenum type;             /* VL_UINT8 ... VL_DOUBLE, native byte order */
     void *data;              /* X*Y*Z*k values */
     size_t bytes;
-    int mapped;              /* data is an mmap of a file (not freed, unmapped) */
+    int mapped;              /* data is an mmap of a file (not freed, unmapped; io/raw.c) */
 } vld_store;
 
 typedef struct vld_dataset {
@@ -44,6 +44,10 @@ typedef struct vld_filter {
 
 /* One voxel's value of the dataset's channel (no bounds check). */
 double vld_voxel(const vld_dataset *d, int i, int j, int k);
+
+/* Value n of a store, counted in values with the channels innermost (no
+ * bounds check). */
+double vld_store_value(const vld_store *s, size_t n);
 
 /* Value at p in the unit domain through the filter; 0 outside [0,1]^3. */
 double vld_sample(const vld_dataset *d, const vld_filter *f, const double p[3]);
@@ -72,6 +76,14 @@ size_t vld_type_size(vlenum type);
  * for a non-positive dimension or k, an unknown type or a size that
  * overflows size_t; ERR_INSUFFICIENTMEMORY (nothing allocated). */
 vlenum vld_store_new(vld_store **out, const int dim[3], int k, vlenum type);
+
+/* A new store with one reference holding `data`, X*Y*Z*k values of `type`
+ * that were allocated with malloc (or vl_malloc): the store owns them and
+ * frees them with it.  ERR_BADPARAMS as for vld_store_new and when bytes
+ * is not the size of those values; ERR_INSUFFICIENTMEMORY.  On failure
+ * data is left to the caller. */
+vlenum vld_store_wrap(vld_store **out, const int dim[3], int k, vlenum type, void *data,
+                      size_t bytes);
 
 /* Smallest and largest value of one channel of s, NaNs skipped (0, 0 when
  * the channel holds no number). */

@@ -136,8 +136,9 @@ static int pnm_row(FILE *f, int kind, long maxval, vld_store *s, size_t n, int w
     }
 }
 
-vlenum vli_pnm_read(FILE *f, vld_dataset **out, int *k, char why[VLI_WHY])
+vlenum vli_pnm_read(vli_file *src, vld_dataset **out, int *k, char why[VLI_WHY])
 {
+    FILE *f = src->f;
     int p = getc(f), kind = getc(f) - '0';
     if (p != 'P' || kind < 1 || kind > 6)
         return vli_fail(why, ERR_FILEERROR, "not a PNM file");
@@ -175,14 +176,34 @@ vlenum vli_pnm_read(FILE *f, vld_dataset **out, int *k, char why[VLI_WHY])
             return vli_fail(why, ERR_FILEERROR, "bad or missing PNM data in row %ld", r);
         }
     double range[2] = {0, bitmap ? 255 : (double)maxval};
+    snprintf(src->format, sizeof src->format, "PNM (P%d)", kind);
     return vli_channels(s, range, out, k);
 }
 
 /* ---- reading through stb ----------------------------------------------- */
 
 #ifdef VLIB_HAVE_STB
-vlenum vli_stb_read(FILE *f, vld_dataset **out, int *k, char why[VLI_WHY])
+/* The name of the image format f begins with, by its magic number (TGA
+ * has none); f is left at its start. */
+static const char *stb_format(FILE *f)
 {
+    static const struct { const char *magic; size_t n; const char *name; } magics[] = {
+        {"\x89PNG", 4, "PNG"}, {"\xff\xd8", 2, "JPEG"}, {"BM", 2, "BMP"}, {"GIF8", 4, "GIF"},
+        {"8BPS", 4, "PSD"}, {"\x53\x80\xf6\x34", 4, "PIC"},
+    };
+    unsigned char b[4] = {0};
+    size_t n = fread(b, 1, sizeof b, f);
+    rewind(f);
+    for (size_t i = 0; i < sizeof magics / sizeof magics[0]; i++)
+        if (n >= magics[i].n && memcmp(b, magics[i].magic, magics[i].n) == 0)
+            return magics[i].name;
+    return "TGA";
+}
+
+vlenum vli_stb_read(vli_file *src, vld_dataset **out, int *k, char why[VLI_WHY])
+{
+    FILE *f = src->f;
+    const char *name = stb_format(f);
     int w, h, c, wide = stbi_is_16_bit_from_file(f);
     void *px = wide ? (void *)stbi_load_from_file_16(f, &w, &h, &c, 0)
                     : (void *)stbi_load_from_file(f, &w, &h, &c, 0);
@@ -204,12 +225,13 @@ vlenum vli_stb_read(FILE *f, vld_dataset **out, int *k, char why[VLI_WHY])
     if (e != ERR_OK)
         return e == ERR_BADPARAMS ? vli_fail(why, ERR_FILEERROR, "bad image size") : e;
     double range[2] = {0, wide ? 65535 : 255};
+    snprintf(src->format, sizeof src->format, "%s", name);
     return vli_channels(s, range, out, k);
 }
 #else
-vlenum vli_stb_read(FILE *f, vld_dataset **out, int *k, char why[VLI_WHY])
+vlenum vli_stb_read(vli_file *src, vld_dataset **out, int *k, char why[VLI_WHY])
 {
-    (void)f;
+    (void)src;
     (void)out;
     (void)k;
     return vli_fail(why, ERR_FILEERROR, "unknown format (built without stb: VLB and PNM only)");

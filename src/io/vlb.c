@@ -21,9 +21,9 @@
  * always emits cells when it emits a range, so its files are also
  * strictly positional.
  *
- * Large files in native byte order whose data is aligned for its type
- * are mapped (MAP_PRIVATE) instead of copied; others are read and, in
- * the other byte order, swapped in place.
+ * The data is loaded by vli_raw_load (raw.c): large files in native byte
+ * order whose data is aligned for its type are mapped instead of copied;
+ * others are read and, in the other byte order, swapped in place.
  *
  * Numbers in a header are read and written in the C locale (on this
  * thread only, with uselocale), so a program that set LC_NUMERIC to a
@@ -37,42 +37,18 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <sys/types.h>
-#include <unistd.h>
 
 #include "io/io.h"
 #include "util/util.h"
 
 #define VLB_MAGIC "VLIB.1"
 #define VLB_LINE 256                 /* longest entry line (comments: any) */
-#define VLB_MAP_MIN ((size_t)1 << 20) /* smallest data worth mapping */
 #define VLB_CHUNK ((size_t)1 << 16)   /* bytes swapped at a time when writing */
 
 static const struct { const char *name; vlenum type; } type_names[] = {
     {"uint8", VL_UINT8}, {"int8", VL_INT8}, {"uint16", VL_UINT16}, {"int16", VL_INT16},
     {"uint32", VL_UINT32}, {"int32", VL_INT32}, {"float", VL_FLOAT}, {"double", VL_DOUBLE},
 };
-
-static vlenum native_order(void)
-{
-    const uint16_t one = 1;
-    unsigned char first;
-    memcpy(&first, &one, 1);
-    return first ? VL_LITTLE : VL_BIG;
-}
-
-/* Reverse the bytes of each of count values of `size` bytes. */
-static void swap_bytes(unsigned char *p, size_t count, size_t size)
-{
-    for (size_t n = 0; n < count; n++, p += size)
-        for (size_t i = 0; i < size / 2; i++) {
-            unsigned char t = p[i];
-            p[i] = p[size - 1 - i];
-            p[size - 1 - i] = t;
-        }
-}
 
 /* The C locale for numbers on this thread: returns what to give
  * c_locale_end (if the C locale cannot be made, the current one stays). */
@@ -171,6 +147,14 @@ static int parse_reals(const char *s, double v[3])
     }
 }
 
+const char *vli_type_name(vlenum type)
+{
+    for (size_t i = 0; i < sizeof type_names / sizeof type_names[0]; i++)
+        if (type_names[i].type == type)
+            return type_names[i].name;
+    return NULL;
+}
+
 static vlenum type_of(const char *name)
 {
     for (size_t i = 0; i < sizeof type_names / sizeof type_names[0]; i++)
@@ -253,40 +237,9 @@ static vlenum read_header(hdr_reader *r, vlb_header *h, char why[VLI_WHY])
     return ERR_OK;
 }
 
-/* A store mapping the data at `offset` of f; NULL when it cannot be
- * mapped (the caller reads instead) or memory runs out (*e set). */
-static vld_store *map_store(FILE *f, const vlb_header *h, uintmax_t offset, vlenum *e)
+vlenum vli_vlb_read(vli_file *src, vld_dataset **out, int *k, char why[VLI_WHY])
 {
-    size_t page = (size_t)sysconf(_SC_PAGESIZE);
-    size_t lead = (size_t)(offset % page);
-    if (h->bytes > SIZE_MAX - lead)
-        return NULL;
-    void *base = mmap(NULL, h->bytes + lead, PROT_READ | PROT_WRITE, MAP_PRIVATE, fileno(f),
-                      (off_t)(offset - lead));
-    if (base == MAP_FAILED)
-        return NULL;
-    vld_store *s = vl_calloc(1, sizeof *s);
-    if (!s) {
-        munmap(base, h->bytes + lead);
-        *e = ERR_INSUFFICIENTMEMORY;
-        return NULL;
-    }
-    s->refs = 1;
-    memcpy(s->dim, h->dim, sizeof s->dim);
-    s->k = h->k;
-    s->type = h->type;
-    s->data = (char *)base + lead;
-    s->bytes = h->bytes;
-    s->mapped = 1;
-    return s;
-}
-
-vlenum vli_vlb_read(FILE *f, vld_dataset **out, int *k, char why[VLI_WHY])
-{
-    struct stat st;
-    if (fstat(fileno(f), &st) != 0 || st.st_size < 0)
-        return vli_fail(why, ERR_FILEERROR, "cannot read: %s", strerror(errno));
-    hdr_reader r = {f, 0, (uintmax_t)st.st_size, ""};
+    hdr_reader r = {src->f, 0, src->size, ""};
     vlb_header h;
     c_locale l = c_locale_begin();
     vlenum e = read_header(&r, &h, why);
@@ -294,25 +247,11 @@ vlenum vli_vlb_read(FILE *f, vld_dataset **out, int *k, char why[VLI_WHY])
     if (e != ERR_OK)
         return e;
 
-    size_t size = vld_type_size(h.type);
-    vld_store *s = NULL;
-    int native = h.order == native_order() || size == 1;
-    if (native && r.limit % size == 0 && h.bytes >= VLB_MAP_MIN) {
-        s = map_store(f, &h, r.limit, &e);
-        if (e != ERR_OK)
-            return e;
-    }
-    if (!s) {
-        if ((e = vld_store_new(&s, h.dim, h.k, h.type)) != ERR_OK)
-            return e == ERR_BADPARAMS ? vli_fail(why, ERR_FILEERROR, "bad dimensions") : e;
-        if (fseeko(f, (off_t)r.limit, SEEK_SET) != 0 || fread(s->data, 1, h.bytes, f) != h.bytes) {
-            vld_store_release(s);
-            return vli_fail(why, ERR_FILEERROR, "cannot read the data: %s",
-                            ferror(f) ? strerror(errno) : "file ended");
-        }
-        if (!native)
-            swap_bytes(s->data, h.bytes / size, size);
-    }
+    vld_store *s;
+    vli_raw raw = {src->f, r.limit, {h.dim[0], h.dim[1], h.dim[2]}, h.k, h.type, h.order, 1};
+    if ((e = vli_raw_load(&raw, &s, why)) != ERR_OK)
+        return e;
+    vli_clear_nans(s);
 
     vld_dataset *d;
     int n;
@@ -323,6 +262,7 @@ vlenum vli_vlb_read(FILE *f, vld_dataset **out, int *k, char why[VLI_WHY])
         d[c].nmin = h.nrange[0];
         d[c].nmax = h.nrange[1];
     }
+    snprintf(src->format, sizeof src->format, "VLB");
     *out = d;
     *k = n;
     return ERR_OK;
@@ -340,10 +280,7 @@ static vlenum vlb_body(FILE *f, const void *misc, char why[VLI_WHY])
 {
     const vlb_job *job = misc;
     const vli_vlb *h = job->h;
-    const char *name = NULL;
-    for (size_t i = 0; i < sizeof type_names / sizeof type_names[0]; i++)
-        if (type_names[i].type == h->type)
-            name = type_names[i].name;
+    const char *name = vli_type_name(h->type);
     fprintf(f, VLB_MAGIC "\n%d %d %d\n%d\n%s\n%s\n", h->dim[0], h->dim[1], h->dim[2], h->k, name,
             h->endian == VL_BIG ? "big" : "little");
     c_locale l = c_locale_begin();
@@ -357,7 +294,7 @@ static vlenum vlb_body(FILE *f, const void *misc, char why[VLI_WHY])
     c_locale_end(l);
 
     size_t size = vld_type_size(h->type);
-    if (h->endian == native_order() || size == 1) {
+    if (h->endian == vli_native_order() || size == 1) {
         if (fwrite(job->data, 1, job->bytes, f) != job->bytes)
             return vli_fail(why, ERR_FILEERROR, "write failed: %s", strerror(errno));
         return ERR_OK;
@@ -369,7 +306,7 @@ static vlenum vlb_body(FILE *f, const void *misc, char why[VLI_WHY])
     for (size_t done = 0; done < job->bytes;) {
         size_t n = job->bytes - done < VLB_CHUNK ? job->bytes - done : VLB_CHUNK;
         memcpy(buf, src + done, n);
-        swap_bytes(buf, n / size, size);
+        vli_swap(buf, n / size, size);
         if (fwrite(buf, 1, n, f) != n) {
             vl_free(buf);
             return vli_fail(why, ERR_FILEERROR, "write failed: %s", strerror(errno));
