@@ -195,7 +195,7 @@ VL_API const char *vlErrorString(vlenum code); /* any time: the name of an error
 
 /* ---- Datasets --------------------------------------------------------- */
 
-VL_API void vlLoad(vlint id, vlstring filename);             /* 4: ERR_BADID id (or id+1 .. id+k-1 of a k-channel file) taken; ERR_FILEERROR unreadable or malformed; format from the content (VLB, PGM/PPM, PNG, JPEG, BMP, ...) */
+VL_API void vlLoad(vlint id, vlstring filename);             /* 4: ERR_BADID id (or id+1 .. id+k-1 of a k-channel file) taken; ERR_FILEERROR unreadable or malformed; format from the content (VLB, NIfTI-1/2 .nii/.nii.gz, NRRD .nrrd/.nhdr, MetaImage .mha/.mhd, VolPack .den, POV-Ray .df3, PGM/PPM, PNG, JPEG, BMP, ...); cell sizes from the file */
 VL_API void vlDatasetDim(vlint id, vlvector D, vlvector V); /* 7: D = voxel counts, V = cell sizes; ERR_BADID; ERR_BADPARAMS NULL D or V */
 
 /* ---- Field definition -------------------------------------------------
