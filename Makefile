@@ -2,6 +2,7 @@
 #   make run    build, then render the demo scenes into out/
 #   make check  build with warnings as errors, then run every test
 #   make bench  build, then measure vlib against its peers (bench/)
+#   make gallery  make run, then docs/gallery/ and the README's gallery
 # Each installs the Debian packages it needs when they are missing (as root;
 # otherwise it prints the apt-get command) and configures CMake on first use.
 
@@ -51,14 +52,15 @@ build: deps $(BUILD)/CMakeCache.txt
 check: deps-check build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# the programs of examples/gallery.txt, in its order; the MRI ones fetch
+# their data into $(OUT) first (examples/mri/fetch.sh)
 run: build
-	@mkdir -p $(OUT)
-	@for src in $$(ls examples/*/*.c | sort); do \
-	  name=$$(basename $$src .c); \
-	  echo "== $$name"; \
-	  $(BUILD)/$$name $(OUT) || exit 1; \
-	done
-	@echo "images and datasets are in $(OUT)/"
+	@sh examples/gallery.sh run $(BUILD) $(OUT)
+
+# make run, then docs/gallery/ and the README's gallery from the registry
+.PHONY: gallery
+gallery: run
+	@sh examples/gallery.sh publish $(OUT)
 
 bench: deps-bench build
 	bench/run.sh $(BUILD)
