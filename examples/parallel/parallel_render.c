@@ -6,7 +6,7 @@
  * image.  If the slaves cannot be started (ERR_PVM) the parent renders it
  * all: the picture is the same either way.
  *
- * usage: parallel_render [OUTDIR [TASKS [HOST]]]     (defaults: out 2 localhost)
+ * usage: parallel_render [OUTDIR [TASKS [HOST]]]     (defaults: out 1 localhost)
  * also:  mpirun -np 3 parallel_render OUTDIR 0        (ranks 1, 2 are the slaves)
  */
 #include <math.h>
@@ -37,7 +37,7 @@ static void up(vlvector n, vlvector p, void *misc)
 int main(int argc, char **argv)
 {
     const char *out = argc > 1 ? argv[1] : "out";
-    int tasks = argc > 2 ? atoi(argv[2]) : 2;
+    int tasks = argc > 2 ? atoi(argv[2]) : 1;
     char *host = argc > 3 ? argv[3] : "localhost";
     char image[512];
     snprintf(image, sizeof image, "%s/parallel_render.png", out);
@@ -45,8 +45,9 @@ int main(int argc, char **argv)
     vlInit();
     if (tasks > 0) {
         vlParallel(host, argv[0], argc - 1, argv + 1, 5, tasks);   /* nothing in a slave */
-        if (vlError() != ERR_OK && vlIsParent())
-            fprintf(stderr, "parallel_render: %s: rendering here alone\n", vlErrorString(vlError()));
+        vlenum e = vlError();   /* the flag is the latest command's: keep it */
+        if (e != ERR_OK && vlIsParent())
+            fprintf(stderr, "parallel_render: %s: rendering here alone\n", vlErrorString(e));
     }
     vlScene();
     vluCamera(50., 90., -160., 50., 35., 50.);

@@ -239,6 +239,15 @@ vlenum vlt_spawn(const char *machine, const char *file, int argc, char **argv, i
         return ERR_PVM;
     }
     freeaddrinfo(ai);
+    /* slaves on this host talk over loopback unless told otherwise: other
+     * interfaces may lead nowhere (and Open MPI then waits for ever); a
+     * program that spawns on other hosts names its interfaces (README) */
+    char me[VLT_HOST] = "";
+    gethostname(me, sizeof me - 1);
+    if (!g.mpi && (!strcmp(machine, "localhost") || !strcmp(machine, me))) {
+        setenv("OMPI_MCA_btl_tcp_if_include", "lo", 0);
+        setenv("OMPI_MCA_oob_tcp_if_include", "lo", 0);
+    }
     if (!start_mpi()) {
         snprintf(why, VLI_WHY, "MPI did not start");
         return ERR_PVM;
@@ -256,6 +265,8 @@ vlenum vlt_spawn(const char *machine, const char *file, int argc, char **argv, i
     MPI_Info info;
     MPI_Info_create(&info);
     MPI_Info_set(info, "host", (char *)machine);
+    /* slaves may outnumber the host's cores (Open MPI's slots): they share them */
+    MPI_Info_set(info, "map_by", ":OVERSUBSCRIBE");
     if (getcwd(cwd, sizeof cwd))
         MPI_Info_set(info, "wdir", cwd);
     MPI_Comm ic;
