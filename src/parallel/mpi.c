@@ -445,11 +445,27 @@ static int serve(share *s, slave_t *l)
     return 1;
 }
 
+/* Whether a slave on this host has ended: gone, or a zombie its launcher
+ * has not reaped yet (kill(pid, 0) still succeeds for those). */
+static int ended(int pid)
+{
+    char path[64], buf[256];
+    snprintf(path, sizeof path, "/proc/%d/stat", pid);
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return kill(pid, 0) != 0;
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = 0;
+    const char *close = strrchr(buf, ')');   /* "pid (comm) state ..." */
+    return close && close[1] == ' ' && (close[2] == 'Z' || close[2] == 'X');
+}
+
 static void watch(share *s, slave_t *l, double limit)
 {
     if (!l->alive || !l->n_held)
         return;
-    if (l->local && kill(l->pid, 0) != 0)
+    if (l->local && ended(l->pid))
         drop(s, l, "has died");
     else if (now() - l->last > limit)
         drop(s, l, "stopped answering");
@@ -535,7 +551,7 @@ void vlt_finish(void)
                 int flag = 0, msg[3];
                 if (!l->alive)
                     continue;
-                if (l->local && kill(l->pid, 0) != 0) {
+                if (l->local && ended(l->pid)) {
                     l->alive = 0;
                     continue;
                 }

@@ -18,7 +18,7 @@
  * hosts' other interfaces lead nowhere) */
 #define MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " \
                 "OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_btl_vader_single_copy_mechanism=none " \
-                "OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_oob_tcp_if_include=lo "
+                "OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_oob_tcp_if_include=lo VL_PARALLEL_TIMEOUT=20 "
 
 static const char *run(const char *name, const char *how, int tasks, const char *mode)
 {
