@@ -6,15 +6,20 @@
  *
  * usage: bench_canonical VLB SIZE dvr|mip FRAMES WARMUP OUT.ppm
  * Prints one line `SAMPLES key=vlib_<mode>_<size> ms=t1,t2,...` (the
- * timed region is the scene's vlEnd: render and image write) and
- * `PREP key=vlib_prep_<mode> ms=...` (the object's vlEnd: preprocessing
- * that does not depend on the view, outside the timed region).  VL_THREADS picks the thread count.
+ * timed region is the scene's vlEnd: render and image write), the same
+ * region's processor time (all threads, user and system) as
+ * `CPU key=vlib_<mode>_<size> ms=...` (less disturbed than wall time on a
+ * shared machine), `PREP key=vlib_prep_<mode> ms=...` (the object's
+ * vlEnd: preprocessing that does not depend on the view, outside the
+ * timed region) and `MEM key=vlib_<mode>_<size> maxrss_kib=N` (the
+ * process's peak resident memory).  VL_THREADS picks the thread count.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <time.h>
 
 #include <vlib.h>
@@ -37,7 +42,17 @@ static void scene_eye(double se[3])
     se[2] = cos(el) * sin(az);
 }
 
+/* Processor time of the process so far, user and system, all threads. */
+static double cpu_ms(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 +
+           (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-3;
+}
+
 static double last_prep;   /* the latest object close, view-independent work */
+static double last_cpu;    /* the latest scene close, processor time */
 
 static double frame(int mip, const char *out, int size, const double d[3])
 {
@@ -81,9 +96,11 @@ static double frame(int mip, const char *out, int size, const double d[3])
     double t0 = now_ms();
     vlEnd();
     last_prep = now_ms() - t0;
+    double c0 = cpu_ms();
     t0 = now_ms();
     vlEnd();
     double t = now_ms() - t0;
+    last_cpu = cpu_ms() - c0;
     if (vlError() != ERR_OK) {
         fprintf(stderr, "bench_canonical: %s\n", vlErrorString(vlError()));
         exit(1);
@@ -104,6 +121,18 @@ int main(int argc, char **argv)
     vlvector D, V;
 
     vlInit();
+    const char *sl = getenv("VL_BENCH_SLAVES");
+    int slaves = sl ? atoi(sl) : 0;
+    char tag[32] = "";
+    if (slaves > 0) {
+        vlParallel("localhost", argv[0], argc - 1, argv + 1, 0, slaves);
+        if (vlError() != ERR_OK) {
+            fprintf(stderr, "bench_canonical: vlParallel: %s\n", vlErrorString(vlError()));
+            return 1;
+        }
+        snprintf(tag, sizeof tag, "_mpi%d", slaves + 1);
+    }
+    int parent = vlIsParent();
     vlLoad(1, argv[1]);
     if (vlError() != ERR_OK) {
         fprintf(stderr, "bench_canonical: cannot load %s: %s\n", argv[1], vlErrorString(vlError()));
@@ -113,20 +142,32 @@ int main(int argc, char **argv)
     double d[3] = {D[0] * V[0], D[1] * V[1], D[2] * V[2]};
     vlMapping(1, VL_RAMP, 1, 4, ramp);
     vlMapping(2, VL_RAMP, 1, 3, mipmap);
-    printf("# vlib %s %d: eye (S E) for vlib's left-handed world; %d warm-up + %d frames\n",
-           argv[3], size, warm, frames);
+    if (parent)
+        printf("# vlib %s %d%s: eye (S E) for vlib's left-handed world; %d warm-up + %d frames\n",
+               argv[3], size, tag, warm, frames);
     for (int i = 0; i < warm; i++)
         frame(mip, argv[6], size, d);
-    double *prep = malloc(sizeof *prep * (size_t)(frames > 0 ? frames : 1));
-    printf("SAMPLES key=vlib_%s_%d ms=", argv[3], size);
+    double *prep = malloc(sizeof *prep * (size_t)(frames > 0 ? frames : 1) * 3), *cpu = prep + frames;
+    double *ms = cpu + frames;
     for (int i = 0; i < frames; i++) {
-        printf("%s%.3f", i ? "," : "", frame(mip, argv[6], size, d));
+        ms[i] = frame(mip, argv[6], size, d);
         prep[i] = last_prep;
+        cpu[i] = last_cpu;
     }
-    printf("\nPREP key=vlib_prep_%s ms=", argv[3]);
-    for (int i = 0; i < frames; i++)
-        printf("%s%.3f", i ? "," : "", prep[i]);
-    printf("\n");
+    if (parent) {   /* slaves render the same frames and print nothing */
+        printf("SAMPLES key=vlib_%s_%d%s ms=", argv[3], size, tag);
+        for (int i = 0; i < frames; i++)
+            printf("%s%.3f", i ? "," : "", ms[i]);
+        printf("\nCPU key=vlib_%s_%d%s ms=", argv[3], size, tag);
+        for (int i = 0; i < frames; i++)
+            printf("%s%.3f", i ? "," : "", cpu[i]);
+        printf("\nPREP key=vlib_prep_%s%s ms=", argv[3], tag);
+        for (int i = 0; i < frames; i++)
+            printf("%s%.3f", i ? "," : "", prep[i]);
+        struct rusage ru;
+        getrusage(RUSAGE_SELF, &ru);
+        printf("\nMEM key=vlib_%s_%d%s maxrss_kib=%ld\n", argv[3], size, tag, ru.ru_maxrss);
+    }
     free(prep);
     vlEnd();
     return 0;
