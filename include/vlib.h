@@ -15,6 +15,7 @@
  *     int main(void)
  *     {   vlInit(); vlScene();
  *         vluCamera(0., 0., -300., 0., 0., 0.); vlImage("ball.png", 1., 256, 256);
+ *         vlAmbient(1., 1., 1., 1.);
  *         vlObject(); vlScale(100., 100., 100.); vlTranslate(-50., -50., -50.);
  *         vlFunction(VL_O, ball, 0); vlSet(VL_R | VL_G | VL_B | VL_KA, 1.);
  *         vlEnd(); vlEnd(); vlEnd(); return vlError() != ERR_OK; }
