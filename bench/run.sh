@@ -128,7 +128,9 @@ for name in ("dvr_256", "dvr_512", "mip_256", "mip_512", "fig83"):
         m = re.search(r"psnr_db=([0-9.]+|inf)", open(path).read())
         if m:
             out["psnr_%s" % name] = float(m.group(1))
-canon = [v for k, v in mem.items() if k.startswith(("vlib_dvr", "vlib_mip"))]
+# one process rendering the canonical scene (the MPI run's resident size
+# is mostly the MPI runtime's)
+canon = [v for k, v in mem.items() if k.startswith(("vlib_dvr", "vlib_mip")) and not k.endswith("_mpi2")]
 if canon and data_bytes:
     budget = (2 * data_bytes + 2 * 512 * 512 * 3 + 16 * 1024 * 1024) / 1024.0
     out["peak_rss_kib"] = max(canon)

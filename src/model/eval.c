@@ -17,7 +17,7 @@
 #include "model/eval.h"
 #include "model/plan.h"
 
-static int inside(const double p[3], const double lo[3], const double hi[3])
+static inline int inside(const double p[3], const double lo[3], const double hi[3])
 {
     const double eps = 1e-9;
     return p[0] >= lo[0] - eps && p[0] <= hi[0] + eps && p[1] >= lo[1] - eps &&
@@ -83,16 +83,27 @@ static void sample_init(vlp_sample *s, const vls_object *o)
 }
 
 /* Place s at world point x: q and p (p = q for a raw sample); 0 for an
- * empty sample. */
+ * empty sample.  Without free-form deformations and spatial transfer
+ * functions the chain is p = q and its boundary test is the region test
+ * (the region is then the boundary box), so it is not run. */
 static int locate(vlp_sample *s, const vls_object *o, const double x[3], int raw)
 {
+    const double(*m)[4] = o->inv.m;
     sample_init(s, o);
     s->raw = raw;
     vl_v3_copy(s->x, x);
-    vl_mat_point(s->q, &o->inv, x);
+    for (int i = 0; i < 3; i++)   /* vl_mat_point, inline: the hottest line of a sample */
+        s->q[i] = m[i][0] * x[0] + m[i][1] * x[1] + m[i][2] * x[2] + m[i][3];
     if (raw) {
         vl_v3_copy(s->p, s->q);
         return 1;
+    }
+    if (!o->n_ffd && !o->n_stf) {
+        vl_v3_copy(s->p, s->q);
+        if (inside(s->q, o->dlo, o->dhi))
+            return 1;
+        s->empty = 1;
+        return 0;
     }
     if (!inside(s->q, o->dlo, o->dhi) || !deform(o, s->q, s->p, s)) {
         s->empty = 1;
@@ -109,6 +120,15 @@ static void run_plan(vlp_sample *s, int end, const vlp_plan_bits *plan)
             s->pc = i;
             vlp_exec(s, &o->ops[i]);
         }
+}
+
+static void run_list(vlp_sample *s, const vlp_oplist *l)
+{
+    const vlp_op *ops = s->obj->ops;
+    for (int k = 0; k < l->n; k++) {
+        s->pc = l->op[k];
+        vlp_exec(s, &ops[s->pc]);
+    }
 }
 
 static void run(vlp_sample *s, int end, int need)
@@ -130,7 +150,7 @@ int vlp_eval_world(vlp_sample *s, const vls_object *o, const double x[3], int ne
     if (!locate(s, o, x, 0))
         return 0;
     if (need == VL_O && o->an)
-        run_plan(s, o->n_ops, &o->an->first);
+        run_list(s, &o->an->first_ops);
     else
         run(s, o->n_ops, need);
     return 1;
@@ -142,11 +162,7 @@ void vlp_eval_more(vlp_sample *s, int had, int need)
     if (s->empty)
         return;
     if (had == VL_O && need == (VLS_ALLFIELDS | VLS_NORMAL) && o->an && o->an->cont) {
-        for (int i = 0; i < o->n_ops; i++)
-            if (vlp_plan_has(&o->an->rest, i) && !vlp_plan_has(&o->an->first, i)) {
-                s->pc = i;
-                vlp_exec(s, &o->ops[i]);
-            }
+        run_list(s, &o->an->more_ops);
         return;
     }
     restart(s);
@@ -157,19 +173,24 @@ void vlp_eval_more(vlp_sample *s, int had, int need)
  * secondary sample of s's object. */
 static void prefix_at(vlp_sample *t, const vlp_sample *s, const double x[3], int end, int need)
 {
-    if (locate(t, s->obj, x, s->raw)) {
-        t->secondary = 1;
-        run(t, end, need);
-    }
+    const vlp_analysis *an = s->obj->an;
+    if (!locate(t, s->obj, x, s->raw))
+        return;
+    t->secondary = 1;
+    for (int k = 0; an && need == VL_F && k < an->n_prefix; k++)
+        if (an->prefix[k].end == end) {
+            run_list(t, &an->prefix[k].ops);   /* vlEstimateNormal's, planned once */
+            return;
+        }
+    run(t, end, need);
 }
 
 /* ---- the ops ------------------------------------------------------------- */
 
 static void set_fields(vlp_sample *s, int fields, double v, const vlp_op *src)
 {
-    for (int i = 0; i < VLS_NFIELDS; i++)
-        if (fields & (1 << i))
-            s->f[i] = v;
+    for (unsigned b = (unsigned)fields & VLS_ALLFIELDS; b; b &= b - 1)
+        s->f[__builtin_ctz(b)] = v;   /* the named fields only: one pass for one field */
     if (!(fields & VL_F))
         return;
     const vls_object *o = s->obj;
@@ -248,6 +269,31 @@ static void exec_estimate(vlp_sample *s)
     }
 }
 
+/* The ops that call the user (out of line, so that the dispatch below
+ * stays small for the ops a sample runs most). */
+static __attribute__((noinline)) void exec_function(vlp_sample *s, const vlp_op *op)
+{
+    /* a copy (API.md vlFunction); the commands the function calls read
+     * it, so moving p moves them (chapter 8.6.7) and nothing else */
+    vlvector p = {s->p[0], s->p[1], s->p[2]};
+    int allowed = s->allowed;
+    vld_filter filter = s->filter;
+    const double *fnp = s->fnp;
+    s->allowed = op->fields;
+    s->filter = op->filter;
+    s->fnp = p;
+    VLP_CALLBACK(VLA_FIELDFN, s, op->fn(p, op->misc));
+    s->allowed = allowed;
+    s->filter = filter;
+    s->fnp = fnp;
+}
+
+static __attribute__((noinline)) void exec_normal(vlp_sample *s, const vlp_op *op)
+{
+    vlvector p = {s->p[0], s->p[1], s->p[2]};   /* changes to p are discarded */
+    VLP_CALLBACK(VLA_NORMALFN, s, op->nfn(s->n, p, op->misc));
+}
+
 void vlp_exec(vlp_sample *s, const vlp_op *op)
 {
     switch (op->kind) {
@@ -274,30 +320,15 @@ void vlp_exec(vlp_sample *s, const vlp_op *op)
     case VLP_TILE:
         exec_tile(s, op);
         break;
-    case VLP_FUNCTION: {
-        /* a copy (API.md vlFunction); the commands the function calls read
-         * it, so moving p moves them (chapter 8.6.7) and nothing else */
-        vlvector p = {s->p[0], s->p[1], s->p[2]};
-        int allowed = s->allowed;
-        vld_filter filter = s->filter;
-        const double *fnp = s->fnp;
-        s->allowed = op->fields;
-        s->filter = op->filter;
-        s->fnp = p;
-        VLP_CALLBACK(VLA_FIELDFN, s, op->fn(p, op->misc));
-        s->allowed = allowed;
-        s->filter = filter;
-        s->fnp = fnp;
+    case VLP_FUNCTION:
+        exec_function(s, op);
         break;
-    }
     case VLP_ESTIMATE_NORMAL:
         exec_estimate(s);
         break;
-    case VLP_NORMAL: {
-        vlvector p = {s->p[0], s->p[1], s->p[2]};   /* changes to p are discarded */
-        VLP_CALLBACK(VLA_NORMALFN, s, op->nfn(s->n, p, op->misc));
+    case VLP_NORMAL:
+        exec_normal(s, op);
         break;
-    }
     case VLP_FLIP_NORMAL:
         vl_v3_scale(s->n, s->n, -1);
         break;

@@ -17,46 +17,18 @@
  * be finite and differ from every other (0 and -0 are the same input).
  * A NaN input lies in no range and gives 0 for both types.  Knots are
  * found by binary search (256-entry tables are common); nothing is
- * allocated per call.
+ * allocated per call.  The evaluation itself is vlp_map_eval (fast.h),
+ * inline so that the renderer's fast path runs the same arithmetic.
  */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "model/eval.h"
+#include "model/fast.h"
 #include "model/sweep.h"
 
-/* Index i with x[i] <= x < x[i+1], for x[0] <= x < x[n-1]. */
-static int knot_below(const double *xs, int n, double x)
-{
-    int lo = 0, hi = n - 1;
-    while (hi - lo > 1) {
-        int mid = lo + (hi - lo) / 2;
-        if (xs[mid] <= x)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    return lo;
-}
-
-double vlp_map_value(const vls_mapping *m, int j, double x)
-{
-    int n = m->n, k = m->k;
-    const double *xs = m->x, *v = m->v;
-    if (isnan(x))
-        return 0;
-    if (x >= xs[n - 1])
-        return v[(size_t)(n - 1) * k + j];
-    if (x < xs[0])
-        return m->type == VL_RAMP ? v[j] : 0;
-    int i = knot_below(xs, n, x);
-    double lo = v[(size_t)i * k + j];
-    if (m->type == VL_LOOKUP)
-        return lo;
-    double hi = v[(size_t)(i + 1) * k + j];
-    return lo + (x - xs[i]) / (xs[i + 1] - xs[i]) * (hi - lo);
-}
+double vlp_map_value(const vls_mapping *m, int j, double x) { return vlp_map_eval(m, j, x); }
 
 /* A record's key for sorting: its x and where it sits in the user's data. */
 typedef struct knot { double x; int rec; } knot;

@@ -18,10 +18,31 @@ typedef struct vlp_plan_bits {
     int all;                          /* run every op */
 } vlp_plan_bits;
 
+/* A plan as the list of its ops, in program order. */
+typedef struct vlp_oplist {
+    int n;
+    const int *op;
+} vlp_oplist;
+
+/* The plan of a prefix [0, end) for VL_F: what vlEstimateNormal at op end
+ * re-runs at its secondary points. */
+typedef struct vlp_prefix {
+    int end;
+    vlp_oplist ops;
+} vlp_prefix;
+
 typedef struct vlp_analysis {
     vlp_plan_bits first;              /* for VL_O */
     vlp_plan_bits rest;               /* for every field and the normal */
     int cont;                         /* rest may continue from first's state */
+    /* the plans the renderer asks for at every sample, as op lists, so a
+     * sample neither plans nor scans the whole program */
+    vlp_oplist first_ops;             /* first */
+    vlp_oplist more_ops;              /* rest less first (with cont) */
+    int n_prefix;
+    vlp_prefix *prefix;               /* one per vlEstimateNormal op, by end */
+    int *store;                       /* the lists' memory */
+    struct vlp_fast *fast;            /* the program's fast form (fast.h), or NULL */
 } vlp_analysis;
 
 /* The plan for the bits `need` at the end of ops [0, end). */

@@ -12,7 +12,8 @@
  * order gives the needed bits exactly as the whole program would.
  *
  * The renderer asks for opacity first and the rest only where opacity is
- * not zero.  The second plan may continue from the state the first left
+ * not zero; those two plans, and the prefix each vlEstimateNormal re-runs
+ * at its six secondary points, are made here once, as lists of ops.  The second plan may continue from the state the first left
  * when no op of the first plan, placed after an op that only the second
  * plan runs, writes what that op reads or writes ("cont"); otherwise the
  * second pass starts again from nothing.
@@ -20,6 +21,7 @@
 #include "model/program.h"
 #include "model/plan.h"
 #include "model/eval.h"
+#include "model/fast.h"
 
 int vlp_op_reads(const vlp_op *op)
 {
@@ -71,6 +73,48 @@ void vlp_plan(const vls_object *o, int end, int need, vlp_plan_bits *plan)
     }
 }
 
+/* The ops of plan p over [0, end) into list; their count. */
+static int plan_list(const vlp_plan_bits *p, int end, int *list)
+{
+    int n = 0;
+    for (int i = 0; i < end; i++)
+        if (vlp_plan_has(p, i))
+            list[n++] = i;
+    return n;
+}
+
+/* The op lists of an's plans (memory in an->store); 0 when memory runs out. */
+static int make_lists(const vls_object *o, vlp_analysis *an)
+{
+    size_t room = 2 * (size_t)o->n_ops;
+    for (int i = 0; i < o->n_ops; i++)
+        if (o->ops[i].kind == VLP_ESTIMATE_NORMAL) {
+            an->n_prefix++;
+            room += (size_t)i;
+        }
+    an->store = vl_malloc((room > 0 ? room : 1) * sizeof *an->store);
+    an->prefix = vl_calloc(an->n_prefix > 0 ? (size_t)an->n_prefix : 1, sizeof *an->prefix);
+    if (!an->store || !an->prefix)
+        return 0;
+    int *at = an->store;
+    an->first_ops = (vlp_oplist){plan_list(&an->first, o->n_ops, at), at};
+    at += an->first_ops.n;
+    int n = 0;
+    for (int i = 0; i < o->n_ops; i++)
+        if (vlp_plan_has(&an->rest, i) && !vlp_plan_has(&an->first, i))
+            at[n++] = i;
+    an->more_ops = (vlp_oplist){n, at};
+    at += n;
+    for (int i = 0, k = 0; i < o->n_ops; i++)
+        if (o->ops[i].kind == VLP_ESTIMATE_NORMAL) {
+            vlp_plan_bits p;
+            vlp_plan(o, i, VL_F, &p);
+            an->prefix[k] = (vlp_prefix){i, {plan_list(&p, i, at), at}};
+            at += an->prefix[k++].ops.n;
+        }
+    return 1;
+}
+
 int vlp_analyse(vls_object *o)
 {
     for (int i = 0; i < o->n_ffd; i++)
@@ -90,8 +134,21 @@ int vlp_analyse(vls_object *o)
             if (vlp_plan_has(&an->first, i) && (vlp_op_writes(&o->ops[i]) & touched))
                 an->cont = 0;
     }
+    if (!make_lists(o, an)) {
+        vlp_analysis_free(an);
+        return 0;
+    }
+    an->fast = vlp_fast_build(o);
     o->an = an;
     return 1;
 }
 
-void vlp_analysis_free(vlp_analysis *an) { vl_free(an); }
+void vlp_analysis_free(vlp_analysis *an)
+{
+    if (!an)
+        return;
+    vlp_fast_free(an->fast);
+    vl_free(an->store);
+    vl_free(an->prefix);
+    vl_free(an);
+}

@@ -3,7 +3,8 @@
  * quick rejection), then the exact interval in object space, where the
  * region [dlo, dhi] is a box even when the object is rotated (its world
  * box is then loose).  An affine map keeps the ray parameter, so t is the
- * same world distance in both spaces.
+ * same world distance in both spaces.  Every ray of a render passes here:
+ * one division per axis.
  */
 #include <math.h>
 
@@ -22,7 +23,7 @@ static int slab(const double o[3], const double d[3], const double lo[3], const 
                 return 0;
             continue;
         }
-        double ta = (lo[k] - o[k]) / d[k], tb = (hi[k] - o[k]) / d[k];
+        double inv = 1 / d[k], ta = (lo[k] - o[k]) * inv, tb = (hi[k] - o[k]) * inv;
         int na = k, nb = k + 3;
         if (ta > tb) {
             double t = ta;

@@ -58,6 +58,7 @@ static void setup_object(vlr_ctx *c, vlr_obj *ob, const vls_object *o, int index
      * is the evaluator's continuing plan; colour alone otherwise */
     ob->need_shade = t & (VL_RECEIVELIGHT | VL_REFLECTOBJECTS) ? VLS_ALLFIELDS | VLS_NORMAL
                                                                : VL_R | VL_G | VL_B;
+    vlr_fast_setup(c, ob);
 }
 
 int vlr_ctx_init(vlr_ctx *c, const vls_scene *s)
@@ -104,6 +105,8 @@ int vlr_ctx_init(vlr_ctx *c, const vls_scene *s)
 
 void vlr_ctx_free(vlr_ctx *c)
 {
+    for (int i = 0; c->objs && i < c->n_objs; i++)
+        vlr_fast_free(&c->objs[i]);
     vl_free(c->objs);
     vl_free(c->lights);
     c->objs = NULL;

@@ -26,8 +26,11 @@
  *             medium (below).
  *
  * A ray stops once its accumulated opacity reaches 1 - 1/512.  Every
- * advance of a stream, the MIP scan's too, goes through `next_sample`, the
- * one place where a skip over empty space would move i forward.
+ * advance of a stream goes through `next_sample`.  Two shortcuts take the
+ * same samples: a ray that meets one DVR object and does not bend runs
+ * its samples in one loop (march_one), through vlr_fast_dvr when the
+ * object's program has a fast form (fast.c, which also leaps over empty
+ * space); the MIP scan of such an object is vlr_fast_mip.
  *
  * Refraction (VL_REFRACT, colour rays): the ray carries the index n of the
  * medium it is in (1 at the start: vacuum).  A refracting object's samples
@@ -69,6 +72,8 @@ typedef struct vlr_stream {
     int have_prev;
     double *g;                    /* DSR: field - tau of each surface at tprev */
     float pick;                   /* MIP: the pick's opacity */
+    int fast_pick;                /* MIP: the fast path found the pick, colour col */
+    float col[3];
 } vlr_stream;
 
 /* A ray being marched. */
@@ -130,8 +135,7 @@ static double opacity(double o) { return o > 0 ? (o < 1 ? o : 1) : 0; }
 /* ---- streams ---------------------------------------------------------------- */
 
 /* Put stream s on its sample s->i: s->t, 0 when that lies past the end.
- * Every advance of every stream comes through here, the one place where a
- * per-object skip over empty space would move i forward. */
+ * Every advance of every stream comes through here. */
 static int next_sample(vlr_stream *s)
 {
     s->t = s->t0 + ((double)s->i + 0.5) * s->ob->step;
@@ -377,6 +381,14 @@ static void mip_scan(path *p, vlr_stream *s)
 {
     const vlr_obj *ob = s->ob;
     double best = 0, tbest = 0;
+    s->fast_pick = 0;
+    if (ob->fast) {
+        s->fast_pick = vlr_fast_mip(p->w->c, ob, &p->r, s->t0, s->t1, &best, &tbest, s->col);
+        s->state = s->fast_pick ? ST_MIP_PICK : ST_DONE;
+        s->t = tbest;
+        s->pick = (float)opacity(best);
+        return;
+    }
     for (s->i = 0; next_sample(s); s->i++) {
         double x[3];
         vlp_sample smp;
@@ -402,6 +414,10 @@ static void mip_pick(path *p, const vlr_stream *s)
     float c[3];
     if (p->shadow) {
         absorb(p, s->pick);
+        return;
+    }
+    if (s->fast_pick) {
+        composite(p, s->col, s->pick);
         return;
     }
     vl_v3_madd(x, p->r.o, p->r.d, s->t);
@@ -457,12 +473,41 @@ static int event(path *p, vlr_stream *s)
     }
 }
 
+/* A ray that meets one DVR object and does not bend: its samples in
+ * order, as the event loop below takes them from a single stream, without
+ * choosing among streams at each one. */
+static void march_one(path *p, vlr_stream *s)
+{
+    const vlr_obj *ob = s->ob;
+    int need = p->shadow ? ob->need_shadow : ob->need_scan;
+    while (s->state == ST_SAMPLE) {
+        double x[3];
+        vlp_sample smp;
+        vl_v3_madd(x, p->r.o, p->r.d, s->t);
+        if (vlp_eval_world(&smp, ob->o, x, need))
+            dvr(p, ob, &smp, need, x);
+        if (p->a >= VLR_OPAQUE)
+            return;
+        s->i++;
+        seek(p, s);
+    }
+}
+
 static void march(path *p)
 {
     const vlr_ctx *c = p->w->c;
     vlr_stream *st = p->w->streams + (size_t)p->level * (size_t)c->n_objs;
     for (;;) {
         int n = open_streams(p, st), bent = 0;
+        if (n == 1 && st[0].ob->type == VL_DVR && st[0].ob->fast) {
+            /* one fast DVR object on the ray: its whole interval at once */
+            vlr_fast_dvr(c, st[0].ob, &p->r, st[0].t0, st[0].t1, p->shadow, p->rgb, &p->a);
+            return;
+        }
+        if (n == 1 && st[0].ob->type == VL_DVR && (p->shadow || !(st[0].ob->toggles & VL_REFRACT))) {
+            march_one(p, &st[0]);
+            return;
+        }
         while (!bent) {
             int k = -1;
             double tb = INFINITY;

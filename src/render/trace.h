@@ -20,6 +20,8 @@
 
 /* ---- the context ----------------------------------------------------------- */
 
+struct vlr_fast;
+
 /* A top-level object as the renderer sees it. */
 typedef struct vlr_obj {
     const vls_object *o;
@@ -34,6 +36,7 @@ typedef struct vlr_obj {
     int n_surf;
     const vls_surface *surf;
     int surf_off;              /* this object's slots in a level's surface values */
+    struct vlr_fast *fast;     /* the fast path (fast.h), NULL: the general loop */
 } vlr_obj;
 
 typedef struct vlr_light {
@@ -126,6 +129,23 @@ void vlr_trace(vlr_worker *w, const vlr_ray *r, int depth, int skip, float rgb[3
 
 /* Transmittance along a shadow ray through the VL_CASTSHADOWS objects. */
 float vlr_transmit(vlr_worker *w, const vlr_ray *r);
+
+/* ---- the fast path (fast.c) ---------------------------------------------------- */
+
+/* Make ob->fast when object ob (set up but for it) can take the fast path
+ * in context c, whose lights are counted but not yet converted; left NULL
+ * otherwise, and when memory runs out (the general loop gives the same
+ * image).  vlr_fast_free releases it. */
+void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob);
+void vlr_fast_free(vlr_obj *ob);
+/* DVR: composite the samples of ray r in [t0, t1] through fast object ob
+ * onto rgb, *a (shadow: absorb into *a only), as trace.c's loop would. */
+void vlr_fast_dvr(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t0, double t1,
+                  int shadow, float rgb[3], float *a);
+/* MIP: the sample of greatest opacity in [t0, t1] (the first of equals):
+ * 1 and its raw opacity, depth and ambient colour when one is > 0. */
+int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t0, double t1,
+                 double *best, double *tbest, float col[3]);
 
 /* ---- shading (shade.c) -------------------------------------------------------- */
 

@@ -1,0 +1,113 @@
+/*
+ * fast.h - the commonest object program in a form the renderer can run
+ * without the evaluator (prefix vlp_fast_): one dataset, transfer
+ * functions of it, constants, and the dataset's own gradient as the
+ * normal.  Made when the object closes (vlp_analyse), read-only after.
+ *
+ * Every field of such a program is a function of one number, the
+ * dataset's (normalised) value v at the sample: a constant, v itself, or a
+ * transfer function of another such function.  These functions are the
+ * nodes below; the normal, when there is one, is the dataset's gradient,
+ * which the renderer takes from the voxels.  A grid of macro cells bounds
+ * the opacity over each block of cells, so that the renderer can leap
+ * over transparent space and, for MIP, over blocks that cannot beat the
+ * running maximum; a bit per cell marks cells no visible sample lies in.
+ */
+#ifndef VLP_FAST_H
+#define VLP_FAST_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "model/program.h"
+
+#define VLP_FAST_NODES 32           /* node functions a fast program may hold */
+#define VLP_FAST_BLOCK 8            /* cells per side of a macro cell */
+#define VLP_FAST_BLOCK_SHIFT 3
+#define VLP_FAST_LEVELS 8           /* opacity levels of the MIP leap tables */
+#define VLP_FAST_GAPS 4             /* transparent intervals of the opacity kept */
+#define VLP_FAST_PAD 4              /* bytes after the voxel copy (4-byte reads) */
+
+enum { VLP_FN_CONST, VLP_FN_VALUE, VLP_FN_MAP };
+
+typedef struct vlp_fnode {
+    int kind;                       /* VLP_FN_* */
+    int src;                        /* MAP: node of the input (an earlier node) */
+    double c;                       /* CONST */
+    const vls_mapping *map;         /* MAP */
+    int j;                          /* MAP: 0-based component */
+} vlp_fnode;
+
+typedef struct vlp_fast {
+    const vld_dataset *ds;
+    int dim[3];                     /* voxels per axis */
+    int nn;                         /* nearest neighbour (else trilinear) */
+    uint8_t *u8;                    /* uint8 data: a copy of the channel, x fastest,
+                                       VLP_FAST_PAD zero bytes after it */
+    float *f32;                     /* other data: a float copy less base */
+    ptrdiff_t st[3];                /* strides of u8 or f32, in elements: 1, X, X Y */
+    double va, vb;                  /* v = va + vb * (voxel as stored) */
+    double base;                    /* subtracted from the voxels in the float copy */
+    double smin, smax;              /* range of the stored voxels (finite ones) */
+    double gscale;                  /* twice the central difference of the stored
+                                       voxels -> d v / d voxel (vlFlipNormal's sign
+                                       included); 0: no normal */
+    int n_nodes;
+    vlp_fnode nodes[VLP_FAST_NODES];
+    int field[VLS_NFIELDS];         /* node of each field */
+    int bdim[3];                    /* macro cells per axis */
+    double *bmax;                   /* greatest opacity a sample in the block may have */
+    /* MIP: level l's table is the chessboard distance to the nearest
+     * block whose bmax exceeds lthr[l] (255 at most): while the maximum so
+     * far is >= lthr[l], every block nearer is skipped; level 0 is leap */
+    double lthr[VLP_FAST_LEVELS];
+    uint8_t *lleap[VLP_FAST_LEVELS];
+    uint8_t *leap;                  /* r > 0: every block within r - 1 of this one is
+                                       transparent (r clamped to 255); 0: not transparent */
+    int n_gap;                      /* -1: unknown; else closed intervals of v where the */
+    double gap_lo[VLP_FAST_GAPS];   /* opacity is <= 0 (the widest, when there are more) */
+    double gap_hi[VLP_FAST_GAPS];
+    int mono;                       /* the opacity never decreases as v grows */
+    int gap_closed[VLP_FAST_GAPS][2];   /* the gap's ends are transparent too */
+    int cdim[3];                    /* cells per axis (n - 1; 1 when n = 1) */
+    uint8_t *clear;                 /* bit per cell (x fastest): no sample in the cell is
+                                       visible, its voxels' values all lying in a gap;
+                                       NULL when n_gap is -1 */
+} vlp_fast;
+
+/* Component j of mapping m at x (mapping.c's vlp_map_value, inline). */
+static inline double vlp_map_eval(const vls_mapping *m, int j, double x)
+{
+    int n = m->n, k = m->k;
+    const double *xs = m->x, *v = m->v;
+    if (x != x)
+        return 0;   /* NaN lies in no range */
+    if (x >= xs[n - 1])
+        return v[(size_t)(n - 1) * (size_t)k + (size_t)j];
+    if (x < xs[0])
+        return m->type == VL_RAMP ? v[j] : 0;
+    int lo = 0, hi = n - 1;   /* xs[lo] <= x < xs[hi] */
+    while (hi - lo > 1) {
+        int mid = lo + (hi - lo) / 2;
+        if (xs[mid] <= x)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double a = v[(size_t)lo * (size_t)k + (size_t)j];
+    if (m->type == VL_LOOKUP)
+        return a;
+    double b = v[(size_t)(lo + 1) * (size_t)k + (size_t)j];
+    return a + (x - xs[lo]) / (xs[lo + 1] - xs[lo]) * (b - a);
+}
+
+/* The fast form of top-level object o's program, or NULL when the program
+ * is not of that shape, VL_NOFAST is set, or memory runs out (the general
+ * evaluator serves then: the image is the same).  Called by vlp_analyse on
+ * the user's thread. */
+vlp_fast *vlp_fast_build(const vls_object *o);
+void vlp_fast_free(vlp_fast *f);
+
+/* Value of node k at dataset value v. */
+double vlp_fast_node(const vlp_fast *f, int k, double v);
+
+#endif

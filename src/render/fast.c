@@ -1,0 +1,812 @@
+/*
+ * fast.c - the sampling loops of objects whose program has a fast form
+ * (model/fast.h: a dataset, transfer functions of it, constants, the
+ * dataset's gradient as the normal).  They give what trace.c's general
+ * loop gives for the same ray, sample for sample, without the evaluator.
+ *
+ * A ray's samples t = t0 + (k + 1/2) s are points of one line in voxel
+ * coordinates, x(k) = xs + k xd (voxel i at i), so a sample costs a few
+ * multiply-adds to place, a trilinear (or nearest) read of the voxels
+ * where they are stored, and the node function of the opacity.  Where it
+ * is visible and shaded it also takes the gradient (vld_gradient's
+ * per-voxel central differences, one-sided at the edges, reconstructed
+ * with the filter's weights) from the same voxels, and the other fields;
+ * shading is API.md semantics 6 as shade.c computes it, for the cases the
+ * fast path takes (no shadows, no reflection).  Arithmetic is in double,
+ * as in the general path, so the two agree to rounding.
+ *
+ * Skipping, coarse to fine; each skip is exact (a skipped sample has
+ * opacity 0, or for MIP cannot be the pick):
+ *   1. Blocks.  The samples are walked block by block of the macro-cell
+ *      grid (a 3D DDA in sample units, fwalk).  In a transparent block the
+ *      ray jumps past the cube of blocks the leap table says is
+ *      transparent.  MIP skips a block whose bound cannot beat the
+ *      maximum so far (a sample equal to it would not be picked: the first
+ *      of equals wins), jumping past the cube of blocks whose bounds are
+ *      below the highest level the maximum has reached (the level leap
+ *      tables), and leaves a block once its bound is reached.  A block's bounds hold
+ *      for any point within a voxel of it (model/fast.c), so a walk that
+ *      is a rounding error off loses nothing.
+ *   2. Cells (DVR).  In a block that is not transparent, a sample whose
+ *      cell has all its voxels' values in a transparent gap (model/fast.c's
+ *      bits) is not evaluated: its value lies between them.
+ *   3. Scan (MIP, fast_simd.c, AVX2, with an opacity that never
+ *      decreases as the value grows).  Eight samples are reconstructed at
+ *      once in float; only those that may be the pick (not below the
+ *      greatest value so far, nor below another of the eight, by more
+ *      than the float error) are evaluated in double.
+ * VL_NOFAST=simd leaves the scan out (tests compare the two).
+ * (Tried and dropped, as they did not pay here: the same scan for DVR
+ * (the cell bits serve better), and the gradient from six float
+ * interpolations at once.)
+ *
+ * Which objects: DVR objects without refraction, without reflection (no
+ * VL_REFLECTOBJECTS, or a specular coefficient that is never > 0) and
+ * without received shadows (or no lights), lit by at most VLR_FAST_LIGHTS
+ * lights; MIP objects.  Each colour and shadow ray that meets a fast DVR
+ * object alone runs vlr_fast_dvr; trace.c's MIP scan of a fast object
+ * runs vlr_fast_mip whatever else the ray meets.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/plan.h"
+#include "render/fast.h"
+
+#define VLR_FAST_LIGHTS 8
+
+/* Whether field index i of f is a constant; its value in *c. */
+static int is_const(const vlp_fast *f, int i, double *c)
+{
+    const vlp_fnode *n = &f->nodes[f->field[i]];
+    *c = n->c;
+    return n->kind == VLP_FN_CONST;
+}
+
+/* The scan's object part, and whether it serves the object's MIP. */
+static void scan_setup(vlr_fast *fa)
+{
+    const vlp_fast *pf = fa->pf;
+    const char *off = getenv("VL_NOFAST");
+    vlr_scan *sc = &fa->scan;
+    fa->simd_mip = 0;
+    if (!vlr_simd_ok() || pf->nn || (off && !strcmp(off, "simd")))
+        return;
+    for (int a = 0; a < 3; a++) {
+        if (pf->dim[a] > VLR_SIMD_DIM)
+            return;
+        sc->hi[a] = (float)fa->hi[a];
+        sc->cmax[a] = fa->cmax[a];
+        sc->st[a] = (int)pf->st[a];
+        sc->dn[a] = (int)fa->st[a];
+    }
+    sc->u8 = pf->u8;
+    sc->f32 = pf->f32;
+    sc->va = (float)pf->va;
+    sc->vb = (float)pf->vb;
+    /* How far a scan's float value may be from the double one.  A float
+     * position xs + k xd errs by a few units in the last place of the
+     * largest coordinate, < 2.4e-7 n voxel for n voxels a side: take
+     * 1e-6 n.  The value then errs by at most 3 x that x the largest step
+     * between voxels (< the data's range), plus the rounding of seven
+     * interpolations and of va + vb x (1e-6 of the largest magnitude is
+     * far above either). */
+    double range = pf->smax - pf->smin, big = fmax(fabs(pf->smin), fabs(pf->smax));
+    if (!(range >= 0) || !isfinite(range))
+        return;
+    double n = fmax(fmax(pf->dim[0], pf->dim[1]), pf->dim[2]);
+    fa->delta = fabs(pf->vb) * (3 * range * 1e-6 * n + 1e-6 * big) +
+                1e-6 * (fabs(pf->va) + fabs(pf->vb) * big);
+    fa->simd_mip = pf->mono;
+    fa->vstart =
+        pf->mono && pf->n_gap > 0 && pf->gap_lo[0] == -INFINITY ? pf->gap_hi[0] : -INFINITY;
+}
+
+void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
+{
+    const vls_object *o = ob->o;
+    const vlp_fast *pf = o->an ? o->an->fast : NULL;
+    int t = ob->toggles;
+    double ks;
+    ob->fast = NULL;
+    if (!pf || (ob->type != VL_DVR && ob->type != VL_MIP))
+        return;
+    if (ob->type == VL_DVR &&
+        ((t & VL_REFRACT) || ((t & VL_RECEIVESHADOWS) && c->n_lights) ||
+         c->n_lights > VLR_FAST_LIGHTS ||
+         ((t & VL_REFLECTOBJECTS) && !(is_const(pf, 6, &ks) && !(ks > 0)))))
+        return;
+    vlr_fast *fa = vl_calloc(1, sizeof *fa);
+    if (!fa)
+        return;
+    fa->pf = pf;
+    for (int a = 0; a < 3; a++) {
+        int n = pf->dim[a];
+        for (int j = 0; j < 4; j++)
+            fa->w2v[a][j] = n * o->inv.m[a][j];
+        fa->w2v[a][3] -= 0.5;
+        for (int j = 0; j < 3; j++)
+            fa->nm[a][j] = -o->inv.m[j][a] * pf->dim[j] * pf->gscale;
+        fa->n[a] = n;
+        fa->hi[a] = n - 1;
+        fa->cmax[a] = n > 1 ? n - 2 : 0;
+        fa->st[a] = n > 1 ? pf->st[a] : 0;
+    }
+    fa->konst = 1;
+    for (int i = 0; i < VLS_NFIELDS; i++)
+        if (!is_const(pf, i, &fa->f[i]) && i >= 1 && i <= 7)
+            fa->konst = 0;
+    fa->lean = fa->konst && (t & VL_RECEIVELIGHT) && pf->gscale != 0;
+    for (int l = 0; l < c->n_lights; l++)
+        fa->lean &= c->s->lights[l].directional;
+    scan_setup(fa);
+    ob->fast = fa;
+}
+
+void vlr_fast_free(vlr_obj *ob)
+{
+    vl_free(ob->fast);
+    ob->fast = NULL;
+}
+
+/* ---- one ray ---------------------------------------------------------------- */
+
+/* The line of ray r's samples in [t0, t1]; 0 when there are none. */
+static int fray_init(fray *fr, const vlr_obj *ob, const vlr_ray *r, double t0, double t1)
+{
+    double s = ob->step, p[3];
+    /* as many samples as trace.c's streams take: t0 + (k + 1/2) s < t1 */
+    double m = ceil((t1 - t0) / s - 0.5);
+    long n = m > 0 ? (m < 1e15 ? (long)m : (long)1e15) : 0;
+    while (n > 0 && !(t0 + ((double)(n - 1) + 0.5) * s < t1))
+        n--;
+    while (t0 + ((double)n + 0.5) * s < t1)
+        n++;
+    fr->n = n;
+    if (!n)
+        return 0;
+    vl_v3_madd(p, r->o, r->d, t0 + 0.5 * s);
+    for (int a = 0; a < 3; a++) {
+        const double *w = ob->fast->w2v[a];
+        fr->xs[a] = w[0] * p[0] + w[1] * p[1] + w[2] * p[2] + w[3];
+        fr->xd[a] = s * (w[0] * r->d[0] + w[1] * r->d[1] + w[2] * r->d[2]);
+        fr->inv[a] = 1 / fr->xd[a];
+    }
+    return 1;
+}
+
+/* Coordinate x clamped to the voxels of axis a. */
+static inline double clampc(const vlr_fast *fa, int a, double x)
+{
+    return x > 0 ? (x < fa->hi[a] ? x : fa->hi[a]) : 0;
+}
+
+/* The block holding sample k: its coordinates b. */
+static inline void block_at(const vlr_fast *fa, const fray *fr, long k, int b[3])
+{
+    for (int a = 0; a < 3; a++) {
+        int i = (int)clampc(fa, a, fr->xs[a] + (double)k * fr->xd[a]);
+        b[a] = (i < fa->cmax[a] ? i : fa->cmax[a]) >> VLP_FAST_BLOCK_SHIFT;
+    }
+}
+
+static inline size_t block_index(const vlp_fast *f, const int b[3])
+{
+    return ((size_t)b[2] * (size_t)f->bdim[1] + (size_t)b[1]) * (size_t)f->bdim[0] + (size_t)b[0];
+}
+
+/* The first sample past k at which the ray has left the box of blocks
+ * lo .. hi (inclusive; fr->n when it never does). */
+static inline long leave(const vlr_fast *fa, const fray *fr, long k, const int lo[3],
+                         const int hi[3])
+{
+    double e = (double)fr->n;
+    for (int a = 0; a < 3; a++) {
+        int edge;
+        if (fr->xd[a] > 0) {
+            edge = hi[a] + 1;
+            if (edge >= fa->pf->bdim[a])
+                continue;
+        } else if (fr->xd[a] < 0) {
+            edge = lo[a];
+            if (edge <= 0)
+                continue;
+        } else {
+            continue;
+        }
+        double ka = ((double)(edge << VLP_FAST_BLOCK_SHIFT) - fr->xs[a]) * fr->inv[a];
+        e = ka < e ? ka : e;
+    }
+    if (!(e < (double)fr->n))
+        return fr->n;
+    long next = (long)e + 1;   /* e >= k >= 0 here: the cast floors */
+    return next > k ? next : k + 1;
+}
+
+/* Leave the cube of blocks within r - 1 of block b. */
+static inline long leave_cube(const vlr_fast *fa, const fray *fr, long k, const int b[3], int r)
+{
+    int lo[3] = {b[0] - r + 1, b[1] - r + 1, b[2] - r + 1};
+    int hi[3] = {b[0] + r - 1, b[1] + r - 1, b[2] + r - 1};
+    return leave(fa, fr, k, lo, hi);
+}
+
+/* The walk through the blocks the ray's samples pass, in order: a 3D DDA
+ * in units of samples.  next[a] is where the ray crosses into the next
+ * block along axis a (INFINITY: it never does, the clamped coordinate
+ * stays in the edge block). */
+typedef struct fwalk {
+    int b[3];
+    double next[3], step[3];
+    int dir[3];
+} fwalk;
+
+/* Start the walk at sample k. */
+static inline void walk_init(fwalk *w, const vlr_fast *fa, const fray *fr, long k)
+{
+    const vlp_fast *f = fa->pf;
+    block_at(fa, fr, k, w->b);
+    for (int a = 0; a < 3; a++) {
+        double xd = fr->xd[a];
+        w->dir[a] = xd > 0 ? 1 : xd < 0 ? -1 : 0;
+        w->step[a] = (double)VLP_FAST_BLOCK * fabs(fr->inv[a]);
+        int edge = w->b[a] + (w->dir[a] > 0);
+        if (!w->dir[a] || (w->dir[a] > 0 ? edge >= f->bdim[a] : edge <= 0))
+            w->next[a] = INFINITY;
+        else
+            w->next[a] = ((double)(edge << VLP_FAST_BLOCK_SHIFT) - fr->xs[a]) * fr->inv[a];
+    }
+}
+
+/* The first sample past the walk's block (at least k). */
+static inline long walk_end(const fwalk *w, const fray *fr, long k)
+{
+    double m = w->next[0] < w->next[1] ? w->next[0] : w->next[1];
+    m = m < w->next[2] ? m : w->next[2];
+    if (!(m < (double)fr->n))
+        return fr->n;
+    long e = m >= 0 ? (long)m + 1 : 0;
+    return e > k ? e : k;
+}
+
+/* On to the next block. */
+static inline void walk_step(fwalk *w, const vlp_fast *f)
+{
+    int a = w->next[0] <= w->next[1] ? (w->next[0] <= w->next[2] ? 0 : 2)
+                                     : (w->next[1] <= w->next[2] ? 1 : 2);
+    w->b[a] += w->dir[a];
+    if (w->dir[a] > 0 ? w->b[a] + 1 >= f->bdim[a] : w->b[a] <= 0)
+        w->next[a] = INFINITY;
+    else
+        w->next[a] += w->step[a];
+}
+
+/* ---- reconstruction ---------------------------------------------------------- */
+
+/* Where a sample reads: the cell's first corner (NN: the voxel), as
+ * coordinates and as an element offset, and the trilinear weights. */
+typedef struct fsample {
+    int idx[3];
+    ptrdiff_t off;
+    double t[3];
+} fsample;
+
+/* Axis a of sample k: the clamped coordinate x, the cell (NN: the
+ * voxel) i and its offset; the weight of the upper corner. */
+#define AXIS(a, x, i, t)                                                                \
+    double x = clampc(fa, a, fr->xs[a] + (double)k * fr->xd[a]);                        \
+    int i;                                                                              \
+    if (nn) {                                                                           \
+        i = (int)(x + 0.5);                                                             \
+        i = i < fa->n[a] ? i : fa->n[a] - 1;                                            \
+    } else {                                                                            \
+        i = (int)x;                                                                     \
+        i = i < fa->cmax[a] ? i : fa->cmax[a];                                          \
+    }                                                                                   \
+    double t = x - i
+
+/* Value of sample k as stored (before va + vb), for voxels of type T:
+ * filter.c's sample_linear or sample_nn at the same point. */
+#define RECONSTRUCT(name, T)                                                            \
+    static inline __attribute__((always_inline)) double name(                           \
+        const vlr_fast *fa, const T *d, const fray *fr, long k, int nn, fsample *fs)    \
+    {                                                                                   \
+        const ptrdiff_t *st = fa->pf->st;                                               \
+        AXIS(0, x0, i0, tx);                                                            \
+        AXIS(1, x1, i1, ty);                                                            \
+        AXIS(2, x2, i2, tz);                                                            \
+        ptrdiff_t off = i0 * st[0] + i1 * st[1] + i2 * st[2];                           \
+        fs->idx[0] = i0, fs->idx[1] = i1, fs->idx[2] = i2;                              \
+        fs->t[0] = tx, fs->t[1] = ty, fs->t[2] = tz;                                    \
+        fs->off = off;                                                                  \
+        const T *v = d + off;                                                           \
+        if (nn)                                                                         \
+            return v[0];                                                                \
+        ptrdiff_t dx = fa->st[0], dy = fa->st[1], dz = fa->st[2];                       \
+        double c00 = v[0] + ((double)v[dx] - v[0]) * tx;                                \
+        double c10 = v[dy] + ((double)v[dx + dy] - v[dy]) * tx;                         \
+        double c01 = v[dz] + ((double)v[dx + dz] - v[dz]) * tx;                         \
+        double c11 = v[dy + dz] + ((double)v[dx + dy + dz] - v[dy + dz]) * tx;          \
+        double c0 = c00 + (c10 - c00) * ty, c1 = c01 + (c11 - c01) * ty;                \
+        return c0 + (c1 - c0) * tz;                                                     \
+    }
+
+RECONSTRUCT(recon_u8, uint8_t)
+RECONSTRUCT(recon_f32, float)
+#undef RECONSTRUCT
+#undef AXIS
+
+/* The gradient at a sample, twice the central difference in stored value
+ * per voxel (model/fast.h's gscale).  Inside the volume the differences
+ * of the cell's corners need no edge rule: each axis's are those of four
+ * rows of four voxels; a cell at an edge takes the general form. */
+/* Differences of two voxels: in int for uint8 (exact, one conversion) */
+#define DIFF_U8(a, b) ((double)((int)(a) - (int)(b)))
+#define DIFF_F32(a, b) ((double)(a) - (double)(b))
+#define ROW(D, p, s, u, t) ((u) * D((p)[s], (p)[-(s)]) + (t) * D((p)[2 * (s)], (p)[0]))
+/* Whether the sample's cell is at least one voxel inside the volume on
+ * every side, so that its gradient needs no edge rule. */
+static inline int inner(const vlr_fast *fa, const fsample *fs)
+{
+    int in = !fa->pf->nn;
+    for (int a = 0; a < 3; a++)
+        in &= fs->idx[a] >= 1 && fs->idx[a] + 2 <= fa->n[a] - 1;
+    return in;
+}
+
+#define GRADIENT(name, T, DIFF)                                                         \
+    static void name(const vlr_fast *fa, const T *d, const fsample *fs, int nn, double g[3]) \
+    {                                                                                   \
+        const T *v = d + fs->off;                                                       \
+        const ptrdiff_t *st = fa->pf->st;                                               \
+        if (inner(fa, fs)) {                                                            \
+            ptrdiff_t x = st[0], y = st[1], z = st[2];                                  \
+            double ux = 1 - fs->t[0], tx = fs->t[0], uy = 1 - fs->t[1], ty = fs->t[1];  \
+            double uz = 1 - fs->t[2], tz = fs->t[2];                                    \
+            /* row of four along an axis through p: the corners' differences */        \
+            const T *p = v;                                                             \
+            double r0, r1, r2, r3;                                                      \
+            r0 = ROW(DIFF, p, x, ux, tx), r1 = ROW(DIFF, p + y, x, ux, tx);                         \
+            r2 = ROW(DIFF, p + z, x, ux, tx), r3 = ROW(DIFF, p + y + z, x, ux, tx);                 \
+            g[0] = uz * (uy * r0 + ty * r1) + tz * (uy * r2 + ty * r3);                 \
+            r0 = ROW(DIFF, p, y, uy, ty), r1 = ROW(DIFF, p + x, y, uy, ty);                         \
+            r2 = ROW(DIFF, p + z, y, uy, ty), r3 = ROW(DIFF, p + x + z, y, uy, ty);                 \
+            g[1] = uz * (ux * r0 + tx * r1) + tz * (ux * r2 + tx * r3);                 \
+            r0 = ROW(DIFF, p, z, uz, tz), r1 = ROW(DIFF, p + x, z, uz, tz);                         \
+            r2 = ROW(DIFF, p + y, z, uz, tz), r3 = ROW(DIFF, p + x + y, z, uz, tz);                 \
+            g[2] = uy * (ux * r0 + tx * r1) + ty * (ux * r2 + tx * r3);                 \
+            return;                                                                     \
+        }                                                                               \
+        /* per axis and corner side: the two voxels differenced, the factor */          \
+        ptrdiff_t lo[3][2], hi[3][2], cs[3];                                            \
+        double sc[3][2], w[3][2];                                                       \
+        for (int a = 0; a < 3; a++) {                                                   \
+            cs[a] = fa->st[a];                                                          \
+            w[a][0] = nn ? 1 : 1 - fs->t[a];                                            \
+            w[a][1] = nn ? 0 : fs->t[a];                                                \
+            for (int u = 0; u < 2; u++) {                                               \
+                int c = fs->idx[a] + (u && cs[a] ? 1 : 0), l = c > 0, h = c < fa->n[a] - 1; \
+                lo[a][u] = l ? -st[a] : 0;                                              \
+                hi[a][u] = h ? st[a] : 0;                                               \
+                sc[a][u] = l && h ? 1 : l || h ? 2 : 0;                                 \
+            }                                                                           \
+        }                                                                               \
+        g[0] = g[1] = g[2] = 0;                                                         \
+        for (int m = 0; m < 8; m++) {                                                   \
+            int u[3] = {m & 1, m >> 1 & 1, m >> 2};                                     \
+            double wt = w[0][u[0]] * w[1][u[1]] * w[2][u[2]];                           \
+            if (wt == 0)                                                                \
+                continue;                                                               \
+            const T *c = v + (u[0] ? cs[0] : 0) + (u[1] ? cs[1] : 0) + (u[2] ? cs[2] : 0); \
+            for (int a = 0; a < 3; a++)                                                 \
+                g[a] += wt * sc[a][u[a]] * DIFF(c[hi[a][u[a]]], c[lo[a][u[a]]]);        \
+        }                                                                               \
+    }
+
+GRADIENT(grad_u8, uint8_t, DIFF_U8)
+GRADIENT(grad_f32, float, DIFF_F32)
+#undef GRADIENT
+#undef ROW
+#undef DIFF_U8
+#undef DIFF_F32
+
+/* ---- fields and shading --------------------------------------------------------- */
+
+/* Opacity o of a sample clamped to [0,1], NaN -> 0 (as trace.c). */
+static inline double opacity(double o) { return o > 0 ? (o < 1 ? o : 1) : 0; }
+
+/* The raw opacity node at value v: a transfer function of v inline. */
+static inline double opacity_at(const vlp_fast *f, double v)
+{
+    const vlp_fnode *on = &f->nodes[f->field[0]];
+    if (on->kind == VLP_FN_MAP && f->nodes[on->src].kind == VLP_FN_VALUE)
+        return vlp_map_eval(on->map, on->j, v);
+    return vlp_fast_node(f, f->field[0], v);
+}
+
+static float clamp01(double v) { return v > 0 ? (v < 1 ? (float)v : 1.0f) : 0.0f; }
+
+/* x^e: repeated squaring for a small whole e, else pow. */
+static inline double power(double x, double e)
+{
+    if (e == (int)e && e >= 0 && e <= 64) {
+        double r = 1, b = x;
+        for (int n = (int)e; n; n >>= 1, b *= b)
+            if (n & 1)
+                r *= b;
+        return r;
+    }
+    return pow(x, e);
+}
+
+/* What the shading of one ray keeps: the view and each directional
+ * light's half vector. */
+typedef struct fshade {
+    double V[3];
+    double H[VLR_FAST_LIGHTS][3];
+    double amb[3];                /* the ambient term of constant fields */
+} fshade;
+
+static void fshade_init(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, fshade *sh)
+{
+    const double *fv = ob->fast->f;
+    for (int i = 0; i < 3; i++)
+        sh->amb[i] = fv[4] * c->ia[i] * fv[1 + i];
+    vl_v3_scale(sh->V, r->d, -1);
+    for (int l = 0; l < c->n_lights; l++)
+        if (c->lights[l].directional) {
+            vl_v3_add(sh->H[l], c->lights[l].l, sh->V);
+            vl_v3_normalize(sh->H[l]);
+        }
+}
+
+/* The world normal N = -grad (not unit) of the sample read at fs. */
+static inline void normal_at(const vlr_fast *fa, const fsample *fs, double N[3])
+{
+    const vlp_fast *f = fa->pf;
+    double g[3];
+    if (f->u8) {
+        grad_u8(fa, f->u8, fs, f->nn, g);
+    } else {
+        grad_f32(fa, f->f32, fs, f->nn, g);
+    }
+    for (int i = 0; i < 3; i++)
+        N[i] = fa->nm[i][0] * g[0] + fa->nm[i][1] * g[1] + fa->nm[i][2] * g[2];
+}
+
+/* colour() for a lean object (constant fields, lit by directional lights
+ * only): the same arithmetic without the cases it cannot meet. */
+static void colour_lean(const vlr_ctx *c, const vlr_obj *ob, const fshade *sh, const fsample *fs,
+                        float out[3])
+{
+    const vlr_fast *fa = ob->fast;
+    const double *fv = fa->f;
+    double o[3] = {sh->amb[0], sh->amb[1], sh->amb[2]}, N[3];
+    normal_at(fa, fs, N);
+    double len = sqrt(vl_v3_dot(N, N));
+    if (len > 0 && isfinite(len)) {
+        double s = 1 / len, kd = fv[5], ks = fv[6], ne = fv[7] > 0 ? fv[7] : 0;
+        int flipping = ob->toggles & VL_FLIPNORMALS;
+        vl_v3_scale(N, N, s);
+        for (int l = 0; l < c->n_lights; l++) {
+            const vlr_light *lt = &c->lights[l];
+            double nl = vl_v3_dot(N, lt->l), flip = flipping && nl < 0 ? -1 : 1;
+            nl *= flip;
+            double nh = flip * vl_v3_dot(N, sh->H[l]);
+            double diff = nl > 0 ? kd * nl : 0;
+            double spec = ks != 0 ? ks * power(nh > 0 ? nh : 0, ne) : 0;
+            if (diff == 0 && spec == 0)
+                continue;
+            for (int i = 0; i < 3; i++)
+                o[i] += lt->rgb[i] * (diff * fv[1 + i] + spec);
+        }
+    }
+    for (int i = 0; i < 3; i++)
+        out[i] = clamp01(o[i]);
+}
+
+/* Colour of sample k (value v, read at fs) of ray r: its fields, its
+ * normal, and shade.c's vlr_shade without shadows and reflection. */
+static void colour(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, const fshade *sh,
+                   const fsample *fs, double v, double t, float out[3])
+{
+    const vlr_fast *fa = ob->fast;
+    const vlp_fast *f = fa->pf;
+    double own[VLS_NFIELDS], o[3];
+    const double *fv = fa->f;
+    if (!fa->konst) {
+        for (int i = 1; i <= 7; i++)
+            own[i] = vlp_fast_node(f, f->field[i], v);
+        fv = own;
+    }
+    if (!(ob->toggles & VL_RECEIVELIGHT)) {
+        for (int i = 0; i < 3; i++)
+            out[i] = clamp01(fv[1 + i]);
+        return;
+    }
+    for (int i = 0; i < 3; i++)
+        o[i] = fv[4] * c->ia[i] * fv[1 + i];
+    double N[3], len = 0;
+    if (f->gscale != 0) {
+        normal_at(fa, fs, N);
+        len = sqrt(vl_v3_dot(N, N));
+        if (len > 0)
+            vl_v3_scale(N, N, 1 / len);
+    }
+    if (len > 0 && isfinite(len)) {
+        double kd = fv[5], ks = fv[6], ne = fv[7] > 0 ? fv[7] : 0, x[3] = {0, 0, 0};
+        int have_x = 0;
+        for (int l = 0; l < c->n_lights; l++) {
+            const vlr_light *lt = &c->lights[l];
+            double L[3], H[3], att = 1;
+            const double *Hp = H;
+            if (lt->directional) {
+                vl_v3_copy(L, lt->l);
+                Hp = sh->H[l];
+            } else {
+                if (!have_x)
+                    vl_v3_madd(x, r->o, r->d, t);
+                have_x = 1;
+                vl_v3_sub(L, lt->pos, x);
+                double dist = vl_v3_normalize(L);
+                if (dist == 0)
+                    continue;
+                double den = lt->att[0] + lt->att[1] * dist + lt->att[2] * dist * dist;
+                att = den > 1 ? 1 / den : 1;
+                vl_v3_add(H, L, sh->V);
+                vl_v3_normalize(H);
+            }
+            double nl = vl_v3_dot(N, L);
+            double flip = (ob->toggles & VL_FLIPNORMALS) && nl < 0 ? -1 : 1;
+            nl *= flip;
+            double nh = flip * vl_v3_dot(N, Hp);
+            double diff = nl > 0 ? kd * nl : 0;
+            double spec = ks != 0 ? ks * power(nh > 0 ? nh : 0, ne) : 0;
+            if (diff == 0 && spec == 0)
+                continue;
+            for (int i = 0; i < 3; i++)
+                o[i] += att * lt->rgb[i] * (diff * fv[1 + i] + spec);
+        }
+    }
+    for (int i = 0; i < 3; i++)
+        out[i] = clamp01(o[i]);
+}
+
+/* ---- DVR ---------------------------------------------------------------------- */
+
+/* A ray's compositing state. */
+typedef struct fdvr {
+    const vlr_ctx *c;
+    const vlr_obj *ob;
+    const vlr_ray *r;
+    const fray *fr;
+    double t0;
+    int shadow;
+    int have_sh;                  /* sh is made at the first sample shaded */
+    fshade sh;
+    float *rgb, acc;
+} fdvr;
+
+/* The scan's ray part. */
+static void scan_ray(const vlr_fast *fa, const fray *fr, vlr_scan *sc)
+{
+    *sc = fa->scan;
+    for (int a = 0; a < 3; a++) {
+        sc->xs[a] = (float)fr->xs[a];
+        sc->xd[a] = (float)fr->xd[a];
+    }
+}
+
+/* Whether sample k lies in a cell whose voxels' values are all in a
+ * transparent gap (model/fast.c's bits): then it is not visible.  The
+ * cell is the one the reconstruction reads. */
+static inline int cell_clear(const vlr_fast *fa, const fray *fr, long k)
+{
+    const vlp_fast *f = fa->pf;
+    size_t n = 0;
+    for (int a = 2; a >= 0; a--) {
+        int i = (int)clampc(fa, a, fr->xs[a] + (double)k * fr->xd[a]);
+        n = n * (size_t)f->cdim[a] + (size_t)(i < fa->cmax[a] ? i : fa->cmax[a]);
+    }
+    return f->clear[n >> 3] >> (n & 7) & 1;
+}
+
+/* Lanes of an 8-sample scan at k that lie before end. */
+static inline unsigned lanes(long k, long end)
+{
+    return end - k >= 8 ? 0xffu : (1u << (end - k)) - 1;
+}
+
+/* Sample k of the ray for voxels of type T, evaluated exactly and
+ * composited; 1 when the ray is then opaque.  The march: block by block,
+ * each run of samples in a block that is not transparent through the
+ * scan (when there is one) or sample by sample. */
+#define DVR_MARCH(name, T, recon, nn)                                                   \
+    static inline int name##_one(fdvr *p, const T *d, long k)                           \
+    {                                                                                   \
+        const vlr_fast *fa = p->ob->fast;                                               \
+        const vlp_fast *f = fa->pf;                                                     \
+        fsample fs;                                                                     \
+        double v = f->va + f->vb * recon(fa, d, p->fr, k, nn, &fs);                     \
+        double o = opacity(opacity_at(f, v));                                           \
+        if (o == 0)                                                                     \
+            return 0;                                                                   \
+        double e = p->ob->expo;                                                         \
+        float alpha = (float)(e == 1 ? o : 1 - pow(1 - o, e)), kk = (1 - p->acc) * alpha; \
+        if (!p->shadow) {                                                               \
+            float col[3];                                                               \
+            if (!p->have_sh)                                                            \
+                fshade_init(p->c, p->ob, p->r, &p->sh), p->have_sh = 1;                 \
+            if (fa->lean)                                                               \
+                colour_lean(p->c, p->ob, &p->sh, &fs, col);                             \
+            else                                                                        \
+                colour(p->c, p->ob, p->r, &p->sh, &fs, v,                               \
+                       p->t0 + ((double)k + 0.5) * p->ob->step, col);                   \
+            for (int i = 0; i < 3; i++)                                                 \
+                p->rgb[i] += kk * col[i];                                               \
+        }                                                                               \
+        p->acc += kk;                                                                   \
+        return p->acc >= VLR_OPAQUE;                                                    \
+    }                                                                                   \
+    static void name(fdvr *p, const T *d)                                               \
+    {                                                                                   \
+        const vlr_fast *fa = p->ob->fast;                                               \
+        const vlp_fast *f = fa->pf;                                                     \
+        const fray *fr = p->fr;                                                         \
+        fwalk w;                                                                        \
+        long k = 0;                                                                     \
+        walk_init(&w, fa, fr, 0);                                                       \
+        while (k < fr->n) {                                                             \
+            int leap = f->leap[block_index(f, w.b)];                                    \
+            if (leap > 1) {                                                             \
+                if ((k = leave_cube(fa, fr, k, w.b, leap)) < fr->n)                     \
+                    walk_init(&w, fa, fr, k);                                           \
+                continue;                                                               \
+            }                                                                           \
+            long end = walk_end(&w, fr, k);                                             \
+            if (leap) {                                                                 \
+            } else if (f->clear) {                                                      \
+                for (; k < end; k++)                                                    \
+                    if (!cell_clear(fa, fr, k) && name##_one(p, d, k))                  \
+                        return;                                                         \
+            } else {                                                                    \
+                for (; k < end; k++)                                                    \
+                    if (name##_one(p, d, k))                                            \
+                        return;                                                         \
+            }                                                                           \
+            k = end;                                                                    \
+            walk_step(&w, f);                                                           \
+        }                                                                               \
+    }
+
+DVR_MARCH(dvr_u8, uint8_t, recon_u8, 0)
+DVR_MARCH(dvr_u8_nn, uint8_t, recon_u8, 1)
+DVR_MARCH(dvr_f32, float, recon_f32, 0)
+DVR_MARCH(dvr_f32_nn, float, recon_f32, 1)
+#undef DVR_MARCH
+
+void vlr_fast_dvr(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t0, double t1,
+                  int shadow, float rgb[3], float *a)
+{
+    const vlp_fast *f = ob->fast->pf;
+    fray fr;
+    if (!fray_init(&fr, ob, r, t0, t1))
+        return;
+    fdvr p = {.c = c, .ob = ob, .r = r, .fr = &fr, .t0 = t0, .shadow = shadow, .rgb = rgb,
+              .acc = *a};
+    if (f->u8)
+        (f->nn ? dvr_u8_nn : dvr_u8)(&p, f->u8);
+    else
+        (f->nn ? dvr_f32_nn : dvr_f32)(&p, f->f32);
+    *a = p.acc;
+}
+
+/* ---- MIP ---------------------------------------------------------------------- */
+
+/* The greatest opacity so far: its value, first sample, the sample's
+ * value v; seen, the greatest v so far when the opacity never decreases
+ * (a sample below it cannot be picked). */
+typedef struct fmip {
+    double top, vtop, seen;
+    long ktop;
+} fmip;
+
+/* The scan for voxels of type T: sample by sample, or for a non-decreasing
+ * opacity through the scan, dropping samples below the greatest value so
+ * far; each block whose bound cannot beat the maximum is skipped. */
+#define MIP_SCAN(name, T, recon, nn)                                                    \
+    static inline void name##_one(const vlr_fast *fa, const fray *fr, const T *d, long k, \
+                                  int mono, fmip *m)                                    \
+    {                                                                                   \
+        const vlp_fast *f = fa->pf;                                                     \
+        fsample fs;                                                                     \
+        double v = f->va + f->vb * recon(fa, d, fr, k, nn, &fs);                        \
+        if (mono) {                                                                     \
+            if (!(v >= m->seen))                                                        \
+                return;                                                                 \
+            m->seen = v;                                                                \
+        }                                                                               \
+        double o = opacity_at(f, v);                                                    \
+        if (o > m->top) {                                                               \
+            m->top = o;                                                                 \
+            m->vtop = v;                                                                \
+            m->ktop = k;                                                                \
+        }                                                                               \
+    }                                                                                   \
+    static void name(const vlr_fast *fa, const fray *fr, const T *d, fmip *m)           \
+    {                                                                                   \
+        const vlp_fast *f = fa->pf;                                                     \
+        vlr_scan sc;                                                                    \
+        int simd = !nn && fa->simd_mip;                                                 \
+        if (simd)                                                                       \
+            scan_ray(fa, fr, &sc);                                                      \
+        fwalk w;                                                                        \
+        long k = 0;                                                                     \
+        walk_init(&w, fa, fr, 0);                                                       \
+        while (k < fr->n) {                                                             \
+            size_t bi = block_index(f, w.b);                                            \
+            int leap = f->leap[bi];                                                     \
+            double bmax = f->bmax[bi];                                                  \
+            if (bmax <= m->top) {                                                       \
+                /* the highest level the maximum has reached: its distance */           \
+                int l = VLP_FAST_LEVELS - 1;                                            \
+                while (l > 0 && f->lthr[l] > m->top)                                    \
+                    l--;                                                                \
+                leap = f->lleap[l][bi];                                                 \
+            }                                                                           \
+            if (leap > 1) {                                                             \
+                if ((k = leave_cube(fa, fr, k, w.b, leap)) < fr->n)                     \
+                    walk_init(&w, fa, fr, k);                                           \
+                continue;                                                               \
+            }                                                                           \
+            long end = walk_end(&w, fr, k);                                             \
+            if (bmax <= m->top) {                                                       \
+            } else if (simd) {                                                          \
+                for (; k < end && m->top < bmax; k += 8) {                              \
+                    int valid = fr->n - k < 8 ? (int)(fr->n - k) : 8;                   \
+                    unsigned u = vlr_scan8_min(&sc, k, valid, (float)(m->seen - fa->delta),  \
+                                               (float)fa->delta);                           \
+                    for (u &= lanes(k, end); u; u &= u - 1)                             \
+                        name##_one(fa, fr, d, k + __builtin_ctz(u), 1, m);              \
+                }                                                                       \
+            } else {                                                                    \
+                for (; k < end && m->top < bmax; k++)                                   \
+                    name##_one(fa, fr, d, k, 0, m);                                     \
+            }                                                                           \
+            k = end;                                                                    \
+            walk_step(&w, f);                                                           \
+        }                                                                               \
+    }
+
+MIP_SCAN(mip_u8, uint8_t, recon_u8, 0)
+MIP_SCAN(mip_u8_nn, uint8_t, recon_u8, 1)
+MIP_SCAN(mip_f32, float, recon_f32, 0)
+MIP_SCAN(mip_f32_nn, float, recon_f32, 1)
+#undef MIP_SCAN
+
+int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t0, double t1,
+                 double *best, double *tbest, float col[3])
+{
+    const vlr_fast *fa = ob->fast;
+    const vlp_fast *f = fa->pf;
+    fray fr;
+    fmip m = {0, 0, fa->vstart, -1};
+    double fv[VLS_NFIELDS];
+    if (!fray_init(&fr, ob, r, t0, t1))
+        return 0;
+    if (f->u8)
+        (f->nn ? mip_u8_nn : mip_u8)(fa, &fr, f->u8, &m);
+    else
+        (f->nn ? mip_f32_nn : mip_f32)(fa, &fr, f->f32, &m);
+    if (m.ktop < 0)
+        return 0;
+    for (int i = 1; i <= 4; i++)
+        fv[i] = vlp_fast_node(f, f->field[i], m.vtop);
+    int lit = ob->toggles & VL_RECEIVELIGHT;
+    for (int i = 0; i < 3; i++)
+        col[i] = clamp01(lit ? fv[4] * c->ia[i] * fv[1 + i] : fv[1 + i]);
+    *best = m.top;
+    *tbest = t0 + ((double)m.ktop + 0.5) * ob->step;
+    return 1;
+}

@@ -1,0 +1,75 @@
+/*
+ * fast.h - what the two files of the fast path share (fast.c: the loops;
+ * fast_simd.c: the AVX2 scan that finds, eight MIP samples at a time, the
+ * samples worth evaluating exactly).
+ *
+ * The scan works in float and is only a filter: it drops a sample only
+ * when its float value lies below the greatest value so far, or below
+ * another sample's of the eight, by more than the float error (`delta`,
+ * a bound on the difference between a float and a double value:
+ * fast.c), so every sample it keeps is then evaluated in double exactly
+ * as before.  It runs on trilinear data of at most VLR_SIMD_DIM voxels
+ * per axis (float positions are exact enough there for delta to hold).
+ */
+#ifndef VLR_FAST_H
+#define VLR_FAST_H
+
+#include "model/fast.h"
+#include "render/trace.h"
+
+#if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
+#define VLR_SIMD 1
+#else
+#define VLR_SIMD 0
+#endif
+
+#define VLR_SIMD_DIM 1024
+
+/* One ray's samples: x(k) = xs + k xd in voxel coordinates, k < n. */
+typedef struct fray {
+    double xs[3], xd[3];
+    double inv[3];                /* 1 / xd */
+    long n;
+} fray;
+
+/* The float form of a ray and its object for a scan. */
+typedef struct vlr_scan {
+    float xs[3], xd[3];
+    float hi[3];                  /* n - 1 per axis */
+    int cmax[3];                  /* last cell per axis */
+    int st[3];                    /* strides (elements) */
+    int dn[3];                    /* offset of the next voxel, 0 when n = 1 */
+    const uint8_t *u8;            /* voxels: one of the two */
+    const float *f32;
+    float va, vb;                 /* v = va + vb * stored */
+} vlr_scan;
+
+/* An object's fast path: its program's fast form, and what the view adds
+ * to it (vlr_fast_setup). */
+typedef struct vlr_fast {
+    const vlp_fast *pf;
+    double w2v[3][4];             /* world point -> voxel coordinates (voxel i at i) */
+    double nm[3][3];              /* the gradient (fast.c) -> world normal N = -grad */
+    int konst;                    /* every field shading reads is constant: in f */
+    int lean;                     /* konst, lit, a normal, directional lights only */
+    double f[VLS_NFIELDS];
+    double hi[3];                 /* per axis: the largest voxel coordinate, n - 1 */
+    int cmax[3];                  /* the last cell (n - 2; 0 when n = 1) */
+    int n[3];
+    ptrdiff_t st[3];              /* element offset of the next voxel (0 when n = 1) */
+    int simd_mip;                 /* the scan serves MIP (a non-decreasing opacity) */
+    double delta;                 /* bound on a float value's error (v units) */
+    double vstart;                /* MIP: below this value the opacity is <= 0 */
+    vlr_scan scan;                /* the scan's object part (the ray part per ray) */
+} vlr_fast;
+
+/* Of the `valid` MIP samples k .. k + valid - 1 (the rest of the eight
+ * lie past the ray's end): bit j set when sample k + j may be the pick,
+ * its value being >= min (min less delta: the greatest so far is exact)
+ * and not below another of them by more than 2 delta. */
+unsigned vlr_scan8_min(const vlr_scan *sc, long k, int valid, float min, float delta);
+
+/* Whether this processor runs the scan (AVX2 and FMA). */
+int vlr_simd_ok(void);
+
+#endif

@@ -1,0 +1,349 @@
+/*
+ * test_perf_fast.c - the renderer's fast path (model/fast.c, render/fast.c)
+ * gives the image the general evaluator gives.  Each scene is rendered
+ * three times: as it is (fast path with its AVX2 scans where the
+ * processor has them), with VL_NOFAST=simd (the fast path's scalar
+ * loops) and with VL_NOFAST=1 (the general evaluator), and the images
+ * must agree within 1/255 in every channel of every pixel.  The scenes
+ * cover DVR with and without normals, lit and unlit, point and
+ * directional lights, vlFlipNormal, MIP with non-decreasing and other
+ * transfer functions, ramps and lookup tables, nearest and trilinear
+ * filters, uint8 and float data, normalisation, a step size other than
+ * the opacity's, a second channel, a vlBoundary crop, rotated, scaled,
+ * mirrored and perspective views, and a ray meeting two objects.  The
+ * fast path must also be the one taken (checked in the object's
+ * analysis) and give the same bytes for any number of threads.
+ */
+#include "api/api.h"
+#include "model/plan.h"
+#include "render/rtest.h"
+
+#define W 40
+#define H 34
+#define X 30
+#define Y 26
+#define Z 22
+
+enum { XF_PLAIN, XF_ROTATED, XF_MIRRORED, XF_FLIPAXIS };
+
+/* A scene; zero means the common case: DVR, trilinear, estimated
+ * normals, lit, a ramp, unit steps, uint8 data, orthographic. */
+typedef struct scene {
+    const char *name;
+    int mip;
+    int nearest;
+    int no_normals, flip, unlit, point;
+    int xform, persp;
+    int fdata;                   /* the float dataset */
+    int chan2;                   /* channel 2 of a two-channel uint8 file */
+    int boundary;                /* vlBoundary crops the object */
+    int normalise;
+    int map;                     /* 0 ramp, 1 lookup, 2 tent (MIP: not monotone) */
+    double step;                 /* 0: 1 */
+    int second;                  /* a second object, general, beside the first */
+} scene;
+
+/* A blob of a few spheres over an empty background, with a bright slab
+ * on one face of the volume (edges matter to the gradient) and
+ * deterministic noise; values 0..255. */
+static double density(int i, int j, int k)
+{
+    static const double c[3][4] = {{9, 10, 8, 7}, {20, 14, 12, 6}, {15, 18, 14, 5}};
+    double v = 0;
+    for (int s = 0; s < 3; s++) {
+        double dx = i - c[s][0], dy = j - c[s][1], dz = k - c[s][2];
+        double r = sqrt(dx * dx + dy * dy + dz * dz) / c[s][3];
+        if (r < 1)
+            v += (1 - r * r) * (150 + 40 * s);
+    }
+    if (i == X - 1 && j > 4 && j < 18)
+        v += 120;
+    unsigned h = (unsigned)(i * 73856093u ^ j * 19349663u ^ k * 83492791u);
+    v += (h >> 7) % 23;
+    return v > 255 ? 255 : v;
+}
+
+static void write_data(void)
+{
+    unsigned char *u = malloc(X * Y * Z), *two = malloc(2 * X * Y * Z);
+    float *f = malloc(sizeof *f * X * Y * Z);
+    for (int k = 0; k < Z; k++)
+        for (int j = 0; j < Y; j++)
+            for (int i = 0; i < X; i++) {
+                double v = density(i, j, k);
+                u[(k * Y + j) * X + i] = (unsigned char)v;
+                two[2 * ((k * Y + j) * X + i)] = (unsigned char)(255 - v);
+                two[2 * ((k * Y + j) * X + i) + 1] = (unsigned char)v;
+                f[(k * Y + j) * X + i] = (float)(v * 0.01 - 0.5);   /* -0.5 .. 2.05 */
+            }
+    assert_true(rt_write_vlb(vlt_path("fast_u8.vlb"), X, Y, Z, u));
+    FILE *fp = fopen(vlt_path("fast_f32.vlb"), "wb");
+    assert_non_null(fp);
+    fprintf(fp, "VLIB.1\n%d %d %d\n1\nfloat\nlittle\n1 1 1\n-0.5 2.05\n0 1\n", X, Y, Z);
+    assert_int_equal(fwrite(f, sizeof *f, X * Y * Z, fp), X * Y * Z);
+    assert_int_equal(fclose(fp), 0);
+    fp = fopen(vlt_path("fast_2ch.vlb"), "wb");
+    assert_non_null(fp);
+    fprintf(fp, "VLIB.1\n%d %d %d\n2\nuint8\nlittle\n1 1 1\n0 255\n0 1\n", X, Y, Z);
+    assert_int_equal(fwrite(two, 2, X * Y * Z, fp), X * Y * Z);
+    assert_int_equal(fclose(fp), 0);
+    free(two);
+    free(u);
+    free(f);
+}
+
+/* The transfer functions, in the data's units (raw uint8, or the float
+ * data, or [0, 1] normalised). */
+static void mappings(const scene *sc)
+{
+    double lo = 25, hi = 120, top = 255, a = 0;
+    if (sc->normalise) {
+        lo = 0.1, hi = 0.47, top = 1;
+    } else if (sc->fdata) {
+        lo = -0.25, hi = 0.7, top = 2.05, a = -0.5;
+    }
+    double ramp[] = {a - 1, 0, lo, 0, hi, 0.8, top + 1, 0.8};
+    double lookup[] = {lo, 0.05, (lo + hi) / 2, 0.3, hi, 0.9};
+    double mip[] = {a - 1, 0, lo, 0, top + 1, 1};
+    double tent[] = {a - 1, 0, lo, 0, (lo + top) / 2, 1, top + 1, 0.2};
+    double colour[] = {a - 1, 0.2, top + 1, 1};
+    if (sc->mip && sc->map == 2)
+        vlMapping(1, VL_RAMP, 1, 4, tent);
+    else if (sc->mip)
+        vlMapping(1, VL_RAMP, 1, 3, mip);
+    else if (sc->map == 1)
+        vlMapping(1, VL_LOOKUP, 1, 3, lookup);
+    else
+        vlMapping(1, VL_RAMP, 1, 4, ramp);
+    assert_vlerror(ERR_OK);
+    vlMapping(2, VL_RAMP, 1, 2, colour);
+    assert_vlerror(ERR_OK);
+}
+
+static void camera(const scene *sc)
+{
+    if (sc->persp) {
+        vluCamera(-60, 35, -70, 15, 13, 11);
+        return;
+    }
+    double d[3] = {0.55, -0.35, 0.76}, n = sqrt(0.55 * 0.55 + 0.35 * 0.35 + 0.76 * 0.76);
+    vlcamera c = {{15 - 80 * d[0] / n, 13 - 80 * d[1] / n, 11 - 80 * d[2] / n}, {15, 13, 11},
+                  {0, 1, 0}, 1, {46, 46}, VL_ORTHOGRAPHIC};
+    vlCamera(&c);
+}
+
+static void transform(const scene *sc)
+{
+    switch (sc->xform) {
+    case XF_ROTATED:
+        vlScale(X, Y * 1.3, Z * 0.8);
+        vlTranslate(-X / 2., -Y * 0.65, -Z * 0.4);
+        vlRotate(20, -35, 10);
+        vlTranslate(15, 13, 11);
+        break;
+    case XF_MIRRORED:
+        vlScale(X, Y, Z);
+        vlFlipPlane(VL_TRUE, VL_FALSE, VL_TRUE);
+        vlTranslate(X, 0, Z);
+        break;
+    case XF_FLIPAXIS:
+        vlScale(X * 0.9, Y * 1.1, Z);
+        vlTranslate(-X * 0.45, -Y * 0.55, -Z / 2.);
+        vlFlipAxis(VL_FALSE, VL_TRUE, VL_FALSE);
+        vlTranslate(15, 13, 11);
+        break;
+    default:
+        vlScale(X, Y, Z);
+        break;
+    }
+}
+
+/* Render sc with VL_NOFAST = nofast (NULL: unset) on `threads` threads;
+ * the pixels (malloc'd).  fast: whether the object took the fast path. */
+static unsigned char *render(const scene *sc, const char *nofast, const char *threads, int *fast)
+{
+    const char *out = vlt_path("fast.ppm");
+    if (nofast)
+        setenv("VL_NOFAST", nofast, 1);
+    else
+        unsetenv("VL_NOFAST");
+    setenv("VL_THREADS", threads, 1);
+    vlInit();
+    vlScene();
+    mappings(sc);
+    const char *file = sc->fdata ? "fast_f32.vlb" : sc->chan2 ? "fast_2ch.vlb" : "fast_u8.vlb";
+    vlLoad(1, (vlstring)vlt_path(file));
+    assert_vlerror(ERR_OK);
+    camera(sc);
+    vlImage((vlstring)out, (double)W / H, W, H);
+    vlBackground(0.1, 0.05, 0.15);
+    vlAmbient(1, 0.9, 0.8, 0.6);
+    vlDirectionalLight(0.3, -0.5, 1, 1, 1, 1, 0.9);
+    if (sc->point)
+        vlPointLight(-20, 40, -30, 1, 0.002, 0, 0.9, 0.8, 1, 0.8);
+    vlToggle(VL_CASTSHADOWS | VL_RECEIVESHADOWS | VL_REFLECTOBJECTS, VL_FALSE);
+    vlToggle(VL_FLIPNORMALS, VL_TRUE);
+    if (sc->unlit)
+        vlToggle(VL_RECEIVELIGHT, VL_FALSE);
+    vlRenderType(sc->mip ? VL_MIP : VL_DVR);
+    vlStepSize(sc->step > 0 ? sc->step : 1, 1);
+    vlInterpolationType(sc->nearest ? VL_NN : VL_LINEAR, 0, 0);
+    vlObject();
+    transform(sc);
+    if (sc->boundary)
+        vlBoundary(0.8, 0.7, 0.9);
+    vlDataset(VL_F, sc->chan2 ? 2 : 1, (vlbool)sc->normalise);
+    if (!sc->no_normals && !sc->mip)
+        vlEstimateNormal();
+    if (sc->flip)
+        vlFlipNormal();
+    vlMap(VL_O, VL_F, 1, 1);
+    if (sc->mip) {
+        vlMap(VL_R, VL_F, 1, 1);
+        vlSet(VL_G, 0.7);
+        vlMap(VL_B, VL_F, 2, 1);
+        vlSet(VL_KA, 1);
+    } else {
+        vlMap(VL_R, VL_F, 2, 1);
+        vlSet(VL_G, 0.8);
+        vlSet(VL_B, 0.6);
+        vlSet(VL_KA, 0.3);
+        vlSet(VL_KD, 0.6);
+        vlSet(VL_KS, 0.4);
+        vlSet(VL_N, sc->point ? 7.5 : 12);
+    }
+    vlEnd();
+    assert_vlerror(ERR_OK);
+    const vls_object *o = vla_g.scene->objects[0];
+    *fast = o->an && o->an->fast;
+    if (sc->second) {
+        vlObject();                              /* general: a field function */
+        vlScale(12, 30, 30);
+        vlTranslate(24, -2, -4);
+        vlSet(VL_O, 0.03);
+        vlSet(VL_R | VL_G | VL_B | VL_KA, 0.9);
+        vlEnd();
+    }
+    vlEnd();
+    assert_vlerror(ERR_OK);
+    vlEnd();
+    unsetenv("VL_NOFAST");
+    unsetenv("VL_THREADS");
+    rt_img im;
+    RT_READ(out, &im);
+    assert_int_equal(im.w, W);
+    assert_int_equal(im.h, H);
+    return im.px;
+}
+
+/* Largest channel difference between two images. */
+static int max_diff(const unsigned char *a, const unsigned char *b)
+{
+    int m = 0;
+    for (int i = 0; i < W * H * 3; i++) {
+        int d = abs(a[i] - b[i]);
+        m = d > m ? d : m;
+    }
+    return m;
+}
+
+static void check(const scene *sc)
+{
+    int f_fast, f_scalar, f_general;
+    unsigned char *fast = render(sc, NULL, "2", &f_fast);
+    unsigned char *scalar = render(sc, "simd", "2", &f_scalar);
+    unsigned char *general = render(sc, "1", "2", &f_general);
+    int d1 = max_diff(fast, general), d2 = max_diff(scalar, general);
+    int seen[256] = {0}, distinct = 0;
+    for (int i = 0; i < W * H * 3; i++)
+        distinct += !seen[general[i]]++;
+    if (getenv("VLT_VERBOSE") || d1 > 1 || d2 > 1 || !f_fast || !f_scalar || f_general ||
+        distinct < 12)
+        print_error("%s: fast %d/%d/%d, differences %d (scans) %d (scalar), %d values\n", sc->name,
+                    f_fast, f_scalar, f_general, d1, d2, distinct);
+    assert_true(f_fast && f_scalar && !f_general);
+    assert_true(d1 <= 1);
+    assert_true(d2 <= 1);
+    assert_true(distinct >= 12);   /* a picture, not a blank */
+    free(fast);
+    free(scalar);
+    free(general);
+}
+
+#define SCENE(...) (&(scene){__VA_ARGS__})
+
+static void test_dvr_lit(void **state)
+{
+    (void)state;
+    check(SCENE(.name = "dvr lit"));
+    check(SCENE(.name = "dvr lit, rotated, point light", .xform = XF_ROTATED, .point = 1));
+    check(SCENE(.name = "dvr lit, mirrored, flipped normal", .xform = XF_MIRRORED, .flip = 1));
+    check(SCENE(.name = "dvr lit, flipped axis, perspective", .xform = XF_FLIPAXIS, .persp = 1));
+    check(SCENE(.name = "dvr lit, nearest", .nearest = 1, .xform = XF_ROTATED));
+    check(SCENE(.name = "dvr lit, step 0.7", .step = 0.7, .xform = XF_MIRRORED));
+}
+
+static void test_dvr_data(void **state)
+{
+    (void)state;
+    check(SCENE(.name = "dvr float data", .fdata = 1, .xform = XF_ROTATED));
+    check(SCENE(.name = "dvr float data, nearest", .fdata = 1, .nearest = 1));
+    check(SCENE(.name = "dvr normalised", .normalise = 1, .xform = XF_FLIPAXIS));
+    check(SCENE(.name = "dvr float normalised, perspective", .fdata = 1, .normalise = 1,
+                .persp = 1));
+    check(SCENE(.name = "dvr lookup table", .map = 1, .xform = XF_ROTATED));
+    check(SCENE(.name = "dvr second channel", .chan2 = 1, .xform = XF_FLIPAXIS));
+    check(SCENE(.name = "dvr cropped by vlBoundary", .boundary = 1, .xform = XF_ROTATED));
+    check(SCENE(.name = "mip cropped, second channel", .mip = 1, .boundary = 1, .chan2 = 1));
+}
+
+static void test_dvr_unlit(void **state)
+{
+    (void)state;
+    check(SCENE(.name = "dvr unlit", .unlit = 1, .xform = XF_ROTATED));
+    check(SCENE(.name = "dvr no normal", .no_normals = 1, .persp = 1));
+    check(SCENE(.name = "dvr beside a general object", .second = 1));
+}
+
+static void test_mip(void **state)
+{
+    (void)state;
+    check(SCENE(.name = "mip", .mip = 1));
+    check(SCENE(.name = "mip rotated, perspective", .mip = 1, .xform = XF_ROTATED,
+                .persp = 1));
+    check(SCENE(.name = "mip not monotone", .mip = 1, .map = 2, .xform = XF_MIRRORED));
+    check(SCENE(.name = "mip nearest, float", .mip = 1, .nearest = 1, .fdata = 1));
+    check(SCENE(.name = "mip float, flipped axis", .mip = 1, .fdata = 1,
+                .xform = XF_FLIPAXIS));
+    check(SCENE(.name = "mip beside a general object", .mip = 1, .second = 1,
+                .unlit = 1));
+}
+
+static void test_threads(void **state)
+{
+    (void)state;
+    const scene *sc = SCENE(.name = "threads", .xform = XF_ROTATED, .point = 1);
+    int f1, f3;
+    unsigned char *a = render(sc, NULL, "1", &f1), *b = render(sc, NULL, "3", &f3);
+    assert_true(f1 && f3);
+    assert_memory_equal(a, b, W * H * 3);
+    free(a);
+    free(b);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    write_data();
+    return 0;
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_dvr_lit),   cmocka_unit_test(test_dvr_data),
+        cmocka_unit_test(test_dvr_unlit), cmocka_unit_test(test_mip),
+        cmocka_unit_test(test_threads),
+    };
+    return cmocka_run_group_tests(tests, setup, NULL);
+}
