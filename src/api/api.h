@@ -85,7 +85,12 @@ typedef struct vla_thread {
     struct vlp_sample *sample;        /* the sample a callback runs for */
 } vla_thread;
 
-extern _Thread_local vla_thread vla_tls;
+/* Every command reads it, field functions once a sample or more: the
+ * initial-exec model makes that one load in libvlib.so too (the default
+ * for a shared library is a call to __tls_get_addr); the block is small
+ * enough for the static TLS glibc keeps for libraries, dlopen'ed too. */
+#define VLA_TLS _Thread_local __attribute__((tls_model("initial-exec")))
+extern VLA_TLS vla_thread vla_tls;
 
 /* The modelling state (user's thread). */
 typedef struct vla_state {

@@ -15,7 +15,7 @@ const struct vla_cmdinfo vla_cmds[VLA_NCMDS] = {
 #undef VLA_INFO
 };
 
-_Thread_local vla_thread vla_tls;
+VLA_TLS vla_thread vla_tls;
 vla_state vla_g;
 
 int vla_place(void)

@@ -12,18 +12,25 @@
 #include "model/eval.h"
 #include "model/sweep.h"
 
+/* In a field function: whether it may set `fields`. */
+static int fn_may_set(vla_cmd cmd, int fields)
+{
+    const vlp_sample *s = vla_tls.sample;
+    /* API.md vlFunction: a command naming a field the function may not
+     * set -> ERR_BADPARAMS, nothing set */
+    if (fields & ~s->allowed)
+        return vla_fail(cmd, ERR_BADPARAMS, "fields 0x%x are not in the function's mask 0x%x",
+                        fields, s->allowed);
+    return 1;
+}
+
 /* Record or run op for cmd (see the top of the file). */
 static void emit(vla_cmd cmd, const vlp_op *op)
 {
     if (vla_place() == VLA_FIELDFN) {
         vlp_sample *s = vla_tls.sample;
-        /* API.md vlFunction: a command naming a field the function may not
-         * set -> ERR_BADPARAMS, nothing set */
-        if (op->fields & ~s->allowed) {
-            vla_fail(cmd, ERR_BADPARAMS, "fields 0x%x are not in the function's mask 0x%x",
-                     op->fields, s->allowed);
+        if (!fn_may_set(cmd, op->fields))
             return;
-        }
         /* at the function's p, which it may have moved */
         double p[3];
         vl_v3_copy(p, s->p);
@@ -69,6 +76,15 @@ VL_API void vlSet(vlint fields, vlfloat c)
 {
     VLA_ENTER(vlSet);
     CHECK_FIELDS(vlSet, fields);
+    if (vla_tls.place == VLA_FIELDFN) {
+        /* the command field functions call most, once a sample: straight
+         * into the sample, without an op (a constant does not read p) */
+        if (fn_may_set(VLA_vlSet, fields)) {
+            vlp_set(vla_tls.sample, fields, c);
+            vla_ok();
+        }
+        return;
+    }
     vlp_op op = make_op(VLP_SET, fields);
     op.c = c;
     emit(VLA_vlSet, &op);

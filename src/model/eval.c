@@ -201,6 +201,8 @@ static void set_fields(vlp_sample *s, int fields, double v, const vlp_op *src)
     s->fsrc = src;
 }
 
+void vlp_set(vlp_sample *s, int fields, double v) { set_fields(s, fields, v, NULL); }
+
 /* frac for vlTile, with the periods closed at the top: a positive whole
  * x maps to 1, so tiling by 1 leaves the domain [0,1] as it is. */
 static double tile_frac(double x)
@@ -298,7 +300,7 @@ void vlp_exec(vlp_sample *s, const vlp_op *op)
 {
     switch (op->kind) {
     case VLP_SET:
-        set_fields(s, op->fields, op->c, NULL);
+        vlp_set(s, op->fields, op->c);
         break;
     case VLP_DATASET: {
         double v = vld_sample(op->ds, &op->filter, s->p);

@@ -63,6 +63,8 @@ void vlp_eval_more(vlp_sample *s, int had, int need);
 /* Run one op at once on the current sample (a command called from a field
  * function): the same code as a recorded op. */
 void vlp_exec(vlp_sample *s, const vlp_op *op);
+/* The fields of s in `fields` (bits of VL_O..VL_F) set to v: vlSet's op. */
+void vlp_set(vlp_sample *s, int fields, double v);
 
 /* Child i of the sample's object, evaluated (and cached) for `need`. */
 const vlp_child *vlp_child_eval(vlp_sample *s, int i, int need);
