@@ -28,8 +28,10 @@
  * slave that dies (its pid is gone, or it sends nothing for
  * VL_PARALLEL_TIMEOUT seconds, default 60, while it holds units) is
  * dropped and its units are computed by the parent: the job then reports
- * ERR_PVM, its output complete.  A REQ of another job (a slave started
- * late, catching up) is answered DONE at once.
+ * ERR_PVM, its output complete.  A REQ of an earlier job (a slave started
+ * late, catching up) is answered DONE at once; a REQ of the next job (a
+ * slave told DONE while the parent finishes its own last unit) waits for
+ * that job, which the parent then starts by answering it.
  *
  * At the final vlEnd the parent answers every REQ with DONE until each
  * slave says BYE, then every process finalises MPI.  Open MPI picks its
@@ -65,6 +67,7 @@ typedef struct slave_t {
     int pid;
     int local;                          /* on this host: watched by its pid */
     int told;                           /* told DONE in this job */
+    int early, early_seq;               /* units it asked for in a job ahead */
     int held[VLT_PREFETCH];             /* units it holds in this job */
     int n_held;
     double last;                        /* time of its latest message */
@@ -106,6 +109,11 @@ static int start_mpi(void)
     if (g.mpi)
         return 1;
     int inited = 0, provided;
+    /* a slave that ends badly must not take the program down with it
+     * (Open MPI aborts every job of the run when one process exits with a
+     * non-zero status): its units are done here instead (vlt_share); the
+     * runtime Open MPI starts for spawning inherits this */
+    setenv("OMPI_MCA_orte_abort_non_zero_exit", "0", 0);
     MPI_Initialized(&inited);
     if (!inited && MPI_Init_thread(NULL, NULL, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS)
         return 0;
@@ -144,6 +152,48 @@ static int recv_timed(void *data, int count, MPI_Datatype t, int rank, int tag, 
             MPI_Cancel(&rq);
             MPI_Request_free(&rq);
             return 0;
+        }
+        nap();
+    }
+}
+
+/* Whether a slave on this host has ended: gone, or a zombie its launcher
+ * has not reaped yet (kill(pid, 0) still succeeds for those). */
+static int ended(int pid)
+{
+    char path[64], buf[256];
+    snprintf(path, sizeof path, "/proc/%d/stat", pid);
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return kill(pid, 0) != 0;
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = 0;
+    const char *close = strrchr(buf, ')');   /* "pid (comm) state ..." */
+    return close && close[1] == ' ' && (close[2] == 'Z' || close[2] == 'X');
+}
+
+/* Send a control message (4 ints) to slave l: NULL, or why it cannot
+ * take it.  The parent never blocks on a slave: a send to one that has
+ * died can wait for ever in Open MPI's TCP layer, so the send is posted
+ * and polled, giving up once the slave has ended or the time limit passes. */
+static const char *tell(slave_t *l, const int msg[4], int tag)
+{
+    MPI_Request rq;
+    if (l->local && ended(l->pid))
+        return "has died";
+    if (MPI_Isend(msg, 4, MPI_INT, l->rank, tag, l->comm, &rq) != MPI_SUCCESS)
+        return "cannot be sent to";
+    double end = now() + timeout();
+    for (;;) {
+        int flag = 0;
+        if (MPI_Test(&rq, &flag, MPI_STATUS_IGNORE) != MPI_SUCCESS)
+            return "cannot be sent to";
+        if (flag)
+            return NULL;
+        if (now() > end || (l->local && ended(l->pid))) {
+            MPI_Request_free(&rq);
+            return "did not take a message";
         }
         nap();
     }
@@ -368,22 +418,6 @@ static void unit_items(const share *s, int u, int *first, int *count)
     *count = *first + s->per <= s->w->n ? s->per : s->w->n - *first;
 }
 
-static void give(share *s, slave_t *l, int count)
-{
-    for (int i = 0; i < count && !l->told; i++) {
-        int u = l->n_held < VLT_PREFETCH ? take(s) : -1;
-        int msg[4] = {s->seq, u, 0, 0};
-        if (u < 0) {
-            MPI_Send(msg, 4, MPI_INT, l->rank, T_DONE, l->comm);
-            l->told = 1;
-        } else {
-            unit_items(s, u, &msg[2], &msg[3]);
-            MPI_Send(msg, 4, MPI_INT, l->rank, T_ASSIGN, l->comm);
-            l->held[l->n_held++] = u;
-        }
-    }
-}
-
 static void drop(share *s, slave_t *l, const char *why)
 {
     l->alive = 0;
@@ -393,6 +427,43 @@ static void drop(share *s, slave_t *l, const char *why)
     l->n_held = 0;
     if (getenv("VL_DEBUG"))
         fprintf(stderr, "vlib: ERR_PVM: slave %d (pid %d) %s; its work is done here\n", l->rank, l->pid, why);
+}
+
+static void give(share *s, slave_t *l, int count)
+{
+    for (int i = 0; i < count && l->alive && !l->told; i++) {
+        int u = l->n_held < VLT_PREFETCH ? take(s) : -1;
+        int msg[4] = {s->seq, u, 0, 0};
+        if (u >= 0) {
+            unit_items(s, u, &msg[2], &msg[3]);
+            l->held[l->n_held++] = u;   /* given back by drop if the send fails */
+        }
+        const char *why = tell(l, msg, u < 0 ? T_DONE : T_ASSIGN);
+        if (why)
+            drop(s, l, why);
+        else if (u < 0)
+            l->told = 1;
+    }
+}
+
+/* A REQ that l sent for a job ahead of the parent's, once the parent is
+ * in that job (units) or past it (DONE: a job of one item is not shared).
+ * With s NULL (the final vlEnd) every such REQ is answered DONE. */
+static void answer_early(share *s, slave_t *l)
+{
+    if (!l->alive || !l->early_seq || (s && l->early_seq > s->seq))
+        return;
+    if (s && l->early_seq == s->seq) {
+        give(s, l, l->early);
+    } else {
+        int msg[4] = {l->early_seq, -1, 0, 0};
+        const char *why = tell(l, msg, T_DONE);
+        if (why && s)
+            drop(s, l, why);
+        else if (why)
+            l->alive = 0;
+    }
+    l->early_seq = 0;
 }
 
 /* One message from l, if there is one. */
@@ -416,9 +487,14 @@ static int serve(share *s, slave_t *l)
     int head[3] = {0, 0, 0};
     memcpy(head, g.buf, count < (int)sizeof head ? (size_t)count : sizeof head);
     if (st.MPI_TAG == T_REQ) {
-        if (head[0] != s->seq) {
+        if (head[0] > s->seq) {
+            l->early = head[1];
+            l->early_seq = head[0];
+        } else if (head[0] != s->seq) {
             int msg[4] = {head[0], -1, 0, 0};   /* catching up: that job is over */
-            MPI_Send(msg, 4, MPI_INT, l->rank, T_DONE, l->comm);
+            const char *why = tell(l, msg, T_DONE);
+            if (why)
+                drop(s, l, why);
         } else {
             give(s, l, head[1]);
         }
@@ -443,22 +519,6 @@ static int serve(share *s, slave_t *l)
         give(s, l, 1);
     }
     return 1;
-}
-
-/* Whether a slave on this host has ended: gone, or a zombie its launcher
- * has not reaped yet (kill(pid, 0) still succeeds for those). */
-static int ended(int pid)
-{
-    char path[64], buf[256];
-    snprintf(path, sizeof path, "/proc/%d/stat", pid);
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return kill(pid, 0) != 0;
-    size_t n = fread(buf, 1, sizeof buf - 1, f);
-    fclose(f);
-    buf[n] = 0;
-    const char *close = strrchr(buf, ')');   /* "pid (comm) state ..." */
-    return close && close[1] == ' ' && (close[2] == 'Z' || close[2] == 'X');
 }
 
 static void watch(share *s, slave_t *l, double limit)
@@ -495,6 +555,8 @@ vlenum vlt_share(const vlt_work *w, char why[VLI_WHY])
         g.links[i].n_held = 0;
         g.links[i].last = now();
     }
+    for (int i = 0; i < g.n_links; i++)
+        answer_early(&s, &g.links[i]);
     vlenum err = ERR_OK;
     while (s.n_finished < s.n && err == ERR_OK) {
         int busy = 0;
@@ -519,7 +581,9 @@ vlenum vlt_share(const vlt_work *w, char why[VLI_WHY])
     for (int i = 0; i < g.n_links; i++)
         if (g.links[i].alive && !g.links[i].told) {
             int msg[4] = {seq, -1, 0, 0};
-            MPI_Send(msg, 4, MPI_INT, g.links[i].rank, T_DONE, g.links[i].comm);
+            const char *lost = tell(&g.links[i], msg, T_DONE);
+            if (lost)
+                drop(&s, &g.links[i], lost);
         }
     vl_free(s.redo);
     vl_free(s.finished);
@@ -541,6 +605,8 @@ void vlt_finish(void)
         MPI_Send(bye, 2, MPI_INT, 0, T_BYE, g.up);
     } else {
         /* answer late slaves until each has said goodbye */
+        for (int i = 0; i < g.n_links; i++)
+            answer_early(NULL, &g.links[i]);
         double end = now() + timeout();
         int waiting = 1;
         while (waiting && now() < end) {
@@ -568,7 +634,7 @@ void vlt_finish(void)
                     l->alive = 0;
                 } else if (st.MPI_TAG == T_REQ) {
                     int done[4] = {msg[0], -1, 0, 0};
-                    MPI_Send(done, 4, MPI_INT, l->rank, T_DONE, l->comm);
+                    l->alive = !tell(l, done, T_DONE);
                 }
             }
             if (waiting)
