@@ -5,8 +5,8 @@
  * Every process runs the same user program: the parent (the program the
  * user started, or rank 0 under mpirun) and its slaves (spawned by
  * vlParallel, or ranks 1..N-1).  Each builds the same scenes; when a scene
- * closes, every process calls vlt_share for each job (the image, each
- * voxelisation) in the same order.  In the parent, vlt_share hands the
+ * closes, every process calls vlt_share for each job (each voxelisation,
+ * the image, each vlRenderTexture map) in the same order.  In the parent, vlt_share hands the
  * job's units out dynamically to itself and the slaves and gathers the
  * slaves' bytes into the output; in a slave it computes the units the
  * parent hands it and sends their bytes back; the parent alone writes

@@ -7,7 +7,9 @@
  * grid of equal cells of the pixel (vlSuperSample), each ray's colour
  * composited over the background; pixels outside the vlWindow rectangle
  * are black.  Colours are quantised to 8 bits (round(255 c)); the file is
- * RGB, a .pgm gets the grey the io layer makes of it.
+ * RGB, a .pgm gets the grey the io layer makes of it.  The image's rows,
+ * then each texture map's, are the jobs shared among processes
+ * (parallel.h); every process runs the same jobs in the same order.
  */
 #include <math.h>
 #include <stdio.h>
@@ -242,10 +244,13 @@ vlenum vlr_render(const vls_scene *s, char why[VLI_WHY])
     vlenum e = ERR_OK;
     if (s->has_camera && s->image)
         e = render_image(&c, why);
-    if ((e == ERR_OK || e == ERR_PVM) && vlt_is_parent()) {
-        vlenum te = vlr_textures(&c, why);   /* texture maps are made by the parent alone */
-        if (te != ERR_OK)
-            e = te;
+    /* the texture maps are shared jobs too: every process goes through
+     * them, whatever became of the image, so that the jobs stay in step */
+    char twhy[VLI_WHY] = "";
+    vlenum te = vlr_textures(&c, e == ERR_OK || e == ERR_PVM, twhy);
+    if ((e == ERR_OK || e == ERR_PVM) && te != ERR_OK && (te != ERR_PVM || e == ERR_OK)) {
+        e = te;
+        snprintf(why, VLI_WHY, "%s", twhy);
     }
     vlr_ctx_free(&c);
     return e;

@@ -11,9 +11,12 @@
 /* Render scene s (vls_prepare done): its image when it has a camera and
  * an image, written atomically, then the distance maps of its objects'
  * vlRenderTexture requests (which need no camera).  Called on the user's
- * thread by the scene's vlEnd; runs the workers (user callbacks run on
- * them and on the calling thread).
- * Returns ERR_OK, ERR_FILEERROR (write failed; no partial file) or
+ * thread by the scene's vlEnd in every process (the image's and the
+ * maps' rows are shared with vlParallel slaves; the parent writes the
+ * files); runs the workers (user callbacks run on them and on the calling
+ * thread).
+ * Returns ERR_OK, ERR_PVM (a slave was lost; the files are complete),
+ * ERR_FILEERROR (write failed; no partial file) or
  * ERR_INSUFFICIENTMEMORY, with a reason in why. */
 vlenum vlr_render(const vls_scene *s, char why[VLI_WHY]);
 

@@ -16,22 +16,36 @@
  * The texel is (s_hit - sa) / (sb - sa) in [0, 1]: 0 where the object
  * starts at the intermediate surface, 1 where the ray finds nothing (or
  * misses the region), stored as round(255 v) (VL_8BIT) or round(65535 v)
- * (VL_16BIT) grey.  Children's requests are honoured too: the child's own
- * program is rendered.
+ * (VL_16BIT) grey.  With vlSuperSample(s) a texel is the average of the
+ * values of s x s rays, through the centres of an s x s grid of equal
+ * cells of the texel, taken in a fixed order (as render.c does for a
+ * pixel), before it is quantised.  Children's requests are honoured too:
+ * the child's own program is rendered.
+ *
+ * A map's rows are shared among processes as the image's are (vlt_share):
+ * every process walks the same maps in the same order and calls vlt_share
+ * once for each, so the jobs stay in step; the parent writes the file.
+ * After a failure (the image's, or a map's) the parent shares the
+ * remaining maps with no rows and writes nothing more; slaves still go
+ * through them (they are told there is nothing to do).
  */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "model/sweep.h"
+#include "parallel/parallel.h"
 #include "render/trace.h"
 
 #define VLR_BISECT 24
 
 typedef struct tex_job {
+    const vlr_ctx *c;
     const vls_object *o;
     const vls_rtex *rt;
-    void *px;                     /* uint8_t or uint16_t, w x h */
+    int ss;                       /* rays a texel: ss x ss */
+    unsigned char *px;            /* uint8_t or uint16_t, w x h; NULL: no memory */
 } tex_job;
 
 static double ray_length(vlenum type, const double org[3])
@@ -107,55 +121,97 @@ static double texel(const tex_job *j, double u, double v)
 static void tex_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
 {
     const tex_job *j = arg;
-    int wd = j->rt->w, ht = j->rt->h, deep = j->rt->bpp == VL_16BIT;
+    int wd = j->rt->w, ht = j->rt->h, deep = j->rt->bpp == VL_16BIT, ss = j->ss;
     (void)w;
     for (int y = y0; y < y1; y++)
         for (int x = x0; x < x1; x++) {
-            double v = texel(j, (x + 0.5) / wd, 1 - (y + 0.5) / ht);
+            double v = 0;
+            for (int sy = 0; sy < ss; sy++)
+                for (int sx = 0; sx < ss; sx++)
+                    v += texel(j, (x + (sx + 0.5) / ss) / wd, 1 - (y + (sy + 0.5) / ss) / ht);
+            v /= ss * ss;
             size_t n = (size_t)y * (size_t)wd + (size_t)x;
-            if (deep)
-                ((uint16_t *)j->px)[n] = (uint16_t)(v * 65535 + 0.5);
-            else
-                ((uint8_t *)j->px)[n] = (uint8_t)(v * 255 + 0.5);
+            if (deep) {
+                uint16_t q = (uint16_t)(v * 65535 + 0.5);
+                memcpy(j->px + 2 * n, &q, sizeof q);
+            } else {
+                j->px[n] = (uint8_t)(v * 255 + 0.5);
+            }
         }
 }
 
-static vlenum object_textures(const vlr_ctx *c, const vls_object *o, char why[VLI_WHY])
+/* Rows first .. first+count-1 of a map, on every core (vlt_work.run). */
+static vlenum tex_rows(void *ctx, int first, int count, char why[VLI_WHY])
 {
-    for (int i = 0; i < o->n_rtex; i++) {
-        const vls_rtex *rt = &o->rtex[i];
-        int bits = rt->bpp == VL_16BIT ? 16 : 8;
-        size_t n;
-        void *px = vl_mul_size((size_t)rt->w * (size_t)rt->h, (size_t)bits / 8, &n) ? vl_malloc(n) : NULL;
-        if (!px) {
-            snprintf(why, VLI_WHY, "no memory for a %d x %d texture", rt->w, rt->h);
-            return ERR_INSUFFICIENTMEMORY;
-        }
-        tex_job tj = {o, rt, px};
-        vlr_job job = {c, 0, 0, rt->w, rt->h, tex_tile, &tj, "texture"};
-        vlenum e = vlr_run(&job);
-        if (e != ERR_OK)
-            snprintf(why, VLI_WHY, "no memory for the render workers");
-        else
-            e = vli_image_write(rt->filename, rt->w, rt->h, 1, bits, px, why);
-        vl_free(px);
-        if (e != ERR_OK)
-            return e;
+    const tex_job *j = ctx;
+    vlr_job band = {j->c, 0, first, j->rt->w, first + count, tex_tile, ctx, "texture"};
+    if (!j->px) {
+        snprintf(why, VLI_WHY, "no memory for a %d x %d texture", j->rt->w, j->rt->h);
+        return ERR_INSUFFICIENTMEMORY;
     }
-    for (int i = 0; i < o->n_children; i++) {
-        vlenum e = object_textures(c, o->children[i], why);
-        if (e != ERR_OK)
-            return e;
-    }
-    return ERR_OK;
+    vlenum e = vlr_run(&band);
+    if (e != ERR_OK)
+        snprintf(why, VLI_WHY, "no memory for the render workers");
+    return e;
 }
 
-vlenum vlr_textures(const vlr_ctx *c, char why[VLI_WHY])
+/* What the maps have come to so far. */
+typedef struct tex_state {
+    int go;                       /* compute and write (else keep in step only) */
+    vlenum err;                   /* the first failure */
+    vlenum pvm;                   /* ERR_PVM: a slave was lost on the way */
+} tex_state;
+
+/* One map of object o. */
+static void one_map(const vlr_ctx *c, const vls_object *o, const vls_rtex *rt, tex_state *st,
+                    char why[VLI_WHY])
 {
-    for (int i = 0; i < c->s->n_objects; i++) {
-        vlenum e = object_textures(c, c->s->objects[i], why);
-        if (e != ERR_OK)
-            return e;
+    int bits = rt->bpp == VL_16BIT ? 16 : 8;
+    size_t n, row = (size_t)rt->w * (size_t)bits / 8;
+    tex_job tj = {c, o, rt, c->s->ss > 0 ? c->s->ss : 1, NULL};
+    char msg[VLI_WHY] = "";
+    if (st->go && vl_mul_size(row, (size_t)rt->h, &n))
+        tj.px = vl_malloc(n);
+    /* the parent hands out no rows once it has failed or has no memory;
+     * a slave without memory fails the rows it is given (done again by
+     * the parent) */
+    vlt_work wk = {tj.px ? rt->h : 0, 0, row, tex_rows, tj.px, &tj};
+    vlenum e = vlt_share(&wk, msg);
+    if (st->go && !tj.px) {
+        snprintf(msg, sizeof msg, "no memory for a %d x %d texture", rt->w, rt->h);
+        e = ERR_INSUFFICIENTMEMORY;
     }
-    return ERR_OK;
+    if ((e == ERR_OK || e == ERR_PVM) && st->go && vlt_is_parent()) {
+        char wwhy[VLI_WHY] = "";
+        vlenum we = vli_image_write(rt->filename, rt->w, rt->h, 1, bits, tj.px, wwhy);
+        if (we != ERR_OK) {
+            e = we;
+            snprintf(msg, sizeof msg, "%s", wwhy);
+        }
+    }
+    vl_free(tj.px);
+    if (e == ERR_PVM && st->err == ERR_OK && st->pvm == ERR_OK) {
+        st->pvm = e;
+        snprintf(why, VLI_WHY, "%s", msg);
+    } else if (e != ERR_OK && e != ERR_PVM && st->err == ERR_OK) {
+        st->err = e;
+        st->go = 0;
+        snprintf(why, VLI_WHY, "%s", msg);
+    }
+}
+
+static void object_textures(const vlr_ctx *c, const vls_object *o, tex_state *st, char why[VLI_WHY])
+{
+    for (int i = 0; i < o->n_rtex; i++)
+        one_map(c, o, &o->rtex[i], st, why);
+    for (int i = 0; i < o->n_children; i++)
+        object_textures(c, o->children[i], st, why);
+}
+
+vlenum vlr_textures(const vlr_ctx *c, int go, char why[VLI_WHY])
+{
+    tex_state st = {go, ERR_OK, ERR_OK};
+    for (int i = 0; i < c->s->n_objects; i++)
+        object_textures(c, c->s->objects[i], &st, why);
+    return st.err != ERR_OK ? st.err : st.pvm;
 }

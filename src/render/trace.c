@@ -35,16 +35,20 @@
  * Refraction (VL_REFRACT, colour rays): the ray carries the index n of the
  * medium it is in (1 at the start: vacuum).  A refracting object's samples
  * also evaluate VL_RFR (0 means 1); when a sample's index differs from the
- * ray's, the ray bends by Snell's law: at the face it entered by when it is
- * the object's first sample on this ray (the face's normal), else half-way
- * since the previous sample (the sample's normal; if it has none, the
- * gradient of the index by central differences with the object's
- * vlNeighborhood offsets).  Leaving the region of the object whose medium
- * the ray is in bends it back to n = 1 at the exit face.  Total internal
- * reflection mirrors the ray and keeps its medium.  A bend starts the ray
- * afresh from the bend point (every stream clipped again; the sample that
- * saw the change is not composited); at most VLR_MAX_BENDS bends a ray,
- * then it goes straight on.  Shadow rays and MIP objects do not bend.
+ * ray's, the ray bends by Snell's law where the index changed: bisecting
+ * the index between the previous sample (or where the stream starts, for
+ * its first sample) and this one locates the change to 1/2^VLR_LOCATE of
+ * the interval.  A change at the very start of a stream that entered by a
+ * face is at that face (the face's normal); any other lies inside the
+ * object (the object's normal there; if it has none, the gradient of the
+ * index by central differences with the object's vlNeighborhood offsets).
+ * Leaving the region of the object whose medium the ray is in bends it
+ * back to n = 1 at the exit face.  A refracted ray starts afresh just past
+ * the change, on the new side; total internal reflection mirrors it just
+ * before, and it keeps its medium.  Restarting clips every stream again
+ * (the sample that saw the change is not composited), so the index at a
+ * restarted stream's start is the ray's own; at most VLR_MAX_BENDS bends a
+ * ray, then it goes straight on.  Shadow rays and MIP objects do not bend.
  *
  * Shadow rays see the VL_CASTSHADOWS objects as the render type draws
  * them: a DVR object absorbs alpha at each sample, a DSR surface its
@@ -57,6 +61,7 @@
 
 #define VLR_MAX_BENDS 64
 #define VLR_REFINE 6              /* false-position steps per surface crossing */
+#define VLR_LOCATE 20             /* halvings locating a change of the index */
 #define VLR_RFR 8                 /* index of VL_RFR among the fields */
 
 enum { ST_SAMPLE, ST_MIP_SCAN, ST_MIP_PICK, ST_EXIT, ST_DONE };
@@ -200,10 +205,22 @@ static void rfr_gradient(const vls_object *o, const double x[3], double g[3])
     }
 }
 
-/* Bend ray p at depth tb into index n2 across a surface of normal nrm
- * (any orientation, any length).  Without a usable normal the ray just
- * enters the new medium.  Returns 1 when the ray was bent (it restarts). */
-static int bend(path *p, const double nrm[3], double tb, double n2, int obj)
+/* Index of refraction of ob at depth t of ray p. */
+static double index_at(const path *p, const vlr_obj *ob, double t)
+{
+    double x[3];
+    vlp_sample s;
+    vl_v3_madd(x, p->r.o, p->r.d, t);
+    return index_of(vlp_eval_world(&s, ob->o, x, VL_RFR) ? s.f[VLR_RFR] : 0);
+}
+
+/* Bend ray p into index n2 across a surface of normal nrm (any
+ * orientation, any length) crossed between depths ta (the old side) and
+ * tb (the new side): refracted, it starts again at tb; mirrored by total
+ * internal reflection, at ta, keeping its medium.  Without a usable normal
+ * the ray just enters the new medium.  Returns 1 when the ray was bent
+ * (it restarts). */
+static int bend(path *p, const double nrm[3], double ta, double tb, double n2, int obj)
 {
     double N[3], nd[3], o[3];
     vl_v3_copy(N, nrm);
@@ -221,6 +238,7 @@ static int bend(path *p, const double nrm[3], double tb, double n2, int obj)
     double eta = p->n_cur / n2, k = 1 - eta * eta * (1 - c * c);
     if (k < 0) {
         vl_v3_madd(nd, p->r.d, N, 2 * c);   /* total internal reflection */
+        tb = ta;
     } else {
         vl_v3_scale(nd, p->r.d, eta);
         vl_v3_madd(nd, nd, N, eta * c - sqrt(k));
@@ -235,27 +253,43 @@ static int bend(path *p, const double nrm[3], double tb, double n2, int obj)
     return 1;
 }
 
-/* Sample smp (evaluated for `had`) of stream s at depth t and point x has
- * index n, not the ray's: find where and how to bend. */
-static int refract(path *p, vlr_stream *s, vlp_sample *smp, int hit, int had, const double x[3],
-                   double t, double n)
+/* The sample of stream s at depth t has index n, not the ray's: find
+ * where the index changed and bend there.  The bracket is [tprev, t], or
+ * [t0, t] for the stream's first sample, t0 having the ray's index (it
+ * arrives with it, or starts there after a bend); VLR_LOCATE halvings
+ * keep the ray's index at lo and another, n2, at hi.  If lo never moved
+ * from t0 the change is where the ray entered: at the face (its normal).
+ * Otherwise it lies inside, and the normal is the object's at hi (the
+ * sample evaluated there), else the gradient of the index. */
+static int refract(path *p, vlr_stream *s, double t, double n)
 {
     const vlr_obj *ob = s->ob;
-    double nrm[3] = {0, 0, 0}, tb;
-    if (!s->have_prev) {
-        tb = s->t0;
+    double lo = s->have_prev ? s->tprev : s->t0, hi = t, n2 = n, nrm[3] = {0, 0, 0}, x[3];
+    int inside = s->have_prev;
+    for (int it = 0; it < VLR_LOCATE; it++) {
+        double mid = 0.5 * (lo + hi), nm = index_at(p, ob, mid);
+        if (nm == p->n_cur) {
+            lo = mid;
+            inside = 1;
+        } else {
+            hi = mid;
+            n2 = nm;
+        }
+    }
+    if (!inside) {
+        lo = hi = s->t0;
         if (s->fin >= 0)
             vlr_face_normal(ob->o, s->fin, nrm);
-    } else {
-        tb = 0.5 * (s->tprev + t);
     }
-    if (nrm[0] == 0 && nrm[1] == 0 && nrm[2] == 0 && hit) {
-        vlp_eval_more(smp, had, had | VLS_NORMAL);
-        vl_v3_copy(nrm, smp->n);
+    vl_v3_madd(x, p->r.o, p->r.d, hi);
+    if (nrm[0] == 0 && nrm[1] == 0 && nrm[2] == 0) {
+        vlp_sample smp;
+        if (vlp_eval_world(&smp, ob->o, x, VL_RFR | VLS_NORMAL))
+            vl_v3_copy(nrm, smp.n);
     }
     if (nrm[0] == 0 && nrm[1] == 0 && nrm[2] == 0)
         rfr_gradient(ob->o, x, nrm);
-    return bend(p, nrm, tb, n, ob->index);
+    return bend(p, nrm, lo, hi, n2, ob->index);
 }
 
 /* End of the interval of a refracting object: out of its medium. */
@@ -266,7 +300,7 @@ static int exit_medium(path *p, const vlr_stream *s)
         return 0;
     if (s->fout >= 0)
         vlr_face_normal(s->ob->o, s->fout, nrm);
-    return bend(p, nrm, s->t1, 1, -1);
+    return bend(p, nrm, s->t1, s->t1, 1, -1);
 }
 
 /* ---- DVR ------------------------------------------------------------------------ */
@@ -439,7 +473,7 @@ static int sample(path *p, vlr_stream *s)
     int hit = vlp_eval_world(&smp, ob->o, x, need);
     if (!p->shadow && (ob->toggles & VL_REFRACT) && p->bends < VLR_MAX_BENDS) {
         double n = index_of(hit ? smp.f[VLR_RFR] : 0);
-        if (n != p->n_cur && refract(p, s, &smp, hit, need, x, t, n))
+        if (n != p->n_cur && refract(p, s, t, n))
             return 1;
     }
     if (ob->type == VL_DVR) {

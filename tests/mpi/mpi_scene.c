@@ -1,9 +1,11 @@
 /*
  * mpi_scene.c - the program the mpi tests run as parent and slaves: a lit
- * scene with shadows rendered into DIR/image.ppm and a voxelisation into
- * DIR/vox.vlb, shared with TASKS slaves started by vlParallel (0: none;
- * under mpirun the ranks are the slaves).  The parent writes the error
- * codes into DIR/result.txt.
+ * scene with shadows rendered (super-sampled) into DIR/image.ppm, a
+ * voxelisation into DIR/vox.vlb and a vlRenderTexture map of an unseen
+ * object into DIR/tex.pgm, shared with TASKS slaves started by vlParallel
+ * (0: none; under mpirun the ranks are the slaves).  The parent writes the
+ * error codes into DIR/result.txt; a slave that computes texels of the map
+ * leaves DIR/tex-PID.
  *
  * usage: mpi_scene DIR TASKS MODE
  *   MODE normal   the scene
@@ -13,6 +15,7 @@
  *        nice     vlParallel with nice 7; each slave writes DIR/nice-PID
  */
 #include <math.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,7 +25,8 @@
 #include <vlib.h>
 #include <vlu.h>
 
-static const char *mode;
+static const char *mode, *dir;
+static atomic_int texels;             /* this slave computed texels */
 
 static void ball(vlvector p, void *misc)
 {
@@ -35,6 +39,21 @@ static void ball(vlvector p, void *misc)
     vlSet(VL_R, p[0]);
 }
 
+/* the object seen only by its texture map: a ball, less its top */
+static void lens(vlvector p, void *misc)
+{
+    double x = p[0] - .5, y = p[1] - .5, z = p[2] - .5;
+    (void)misc;
+    if (!vlIsParent() && !atomic_exchange(&texels, 1)) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/tex-%d", dir, (int)getpid());
+        FILE *f = fopen(path, "w");
+        if (f)
+            fclose(f);
+    }
+    vlSet(VL_O, x * x + y * y + z * z < .16 && p[1] < .8 ? 1 : 0);
+}
+
 static void up(vlvector n, vlvector p, void *misc)
 {
     (void)p, (void)misc;
@@ -43,8 +62,8 @@ static void up(vlvector n, vlvector p, void *misc)
 
 int main(int argc, char **argv)
 {
-    char path[512];
-    const char *dir = argv[1];
+    char path[512], tex[512];
+    dir = argv[1];
     int tasks = atoi(argv[2]);
     mode = argv[3];
     (void)argc;
@@ -69,6 +88,7 @@ int main(int argc, char **argv)
     snprintf(path, sizeof path, "%s/image.ppm", dir);
     vluCamera(50., 80., -150., 50., 30., 50.);
     vlImage(path, 1., 64, 48);
+    vlSuperSample(2);
     vlPointLight(-50., 200., -50., VL_NOATTENUATION, 1., 1., 1., 1.);
     vlAmbient(1., 1., 1., .3);
     vlToggle(VL_RECEIVESHADOWS, VL_TRUE);
@@ -88,6 +108,14 @@ int main(int argc, char **argv)
     vlSet(VL_O, 1.);
     vlSet(VL_R | VL_G | VL_B | VL_KA | VL_KD, .9);
     vlNormal(up, NULL);
+    vlEnd();
+    vlToggle(VL_VISIBLE | VL_CASTSHADOWS, VL_FALSE);
+    vlObject();                                  /* away from the rest, unseen */
+    vlScale(50., 50., 50.);
+    vlTranslate(200., 0., 0.);
+    vlFunction(VL_O, lens, NULL);
+    snprintf(tex, sizeof tex, "%s/tex.pgm", dir);
+    vlRenderTexture(VL_SPHERICAL, tex, VL_16BIT, 48, 36);
     vlEnd();
     vlEnd();
     vlenum end = vlError();

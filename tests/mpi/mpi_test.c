@@ -1,7 +1,9 @@
 /*
  * mpi_test.c - distributed rendering (label mpi): mpi_scene rendered with
  * 1, 2 and 3 processes (vlParallel spawning 0, 1, 2 slaves, and mpirun -np
- * 3) gives byte-identical images and voxelisations; a missing slave
+ * 3) gives byte-identical images, voxelisations and texture maps (how
+ * many slaves computed texels is printed: the parent hands out rows as
+ * they are asked for, so that depends on timing); a missing slave
  * program or host gives ERR_PVM and a correct image; a slave that dies
  * mid-render gives ERR_PVM from vlEnd and still a correct image; the
  * slaves' nice value is applied.
@@ -54,6 +56,19 @@ static void same_files(const char *a, const char *b, const char *name)
     free(y);
 }
 
+/* Slaves that left a mark in dir (files named prefix-PID). */
+static int marks(const char *dir, const char *prefix)
+{
+    DIR *dd = opendir(dir);
+    struct dirent *e;
+    int found = 0;
+    assert_non_null(dd);
+    while ((e = readdir(dd)))
+        found += !strncmp(e->d_name, prefix, strlen(prefix));
+    closedir(dd);
+    return found;
+}
+
 static void result_is(const char *dir, const char *want)
 {
     char *r = file_in(dir, "result.txt", NULL);
@@ -90,6 +105,8 @@ static void test_spawned_slaves_identical(void **state)
         result_is(d, "parallel=ERR_OK end=ERR_OK");
         same_files(ref, d, "image.ppm");
         same_files(ref, d, "vox.vlb");
+        same_files(ref, d, "tex.pgm");
+        print_message("%d slave(s): %d computed texels\n", tasks, marks(d, "tex-"));
     }
 }
 
@@ -101,6 +118,8 @@ static void test_mpirun_identical(void **state)
     result_is(d, "parallel=ERR_OK end=ERR_OK");
     same_files(ref, d, "image.ppm");
     same_files(ref, d, "vox.vlb");
+    same_files(ref, d, "tex.pgm");
+    print_message("mpirun -np 3: %d ranks computed texels\n", marks(d, "tex-"));
 }
 
 static void test_missing_program_and_host(void **state)
@@ -110,6 +129,7 @@ static void test_missing_program_and_host(void **state)
     const char *d = run("missing", "", 2, "missing");
     result_is(d, "parallel=ERR_PVM end=ERR_OK");
     same_files(ref, d, "image.ppm");
+    same_files(ref, d, "tex.pgm");
     d = run("nohost", "", 1, "nohost");
     result_is(d, "parallel=ERR_PVM end=ERR_OK");
     same_files(ref, d, "image.ppm");
@@ -123,6 +143,7 @@ static void test_dying_slave(void **state)
     result_is(d, "parallel=ERR_OK end=ERR_PVM");
     same_files(ref, d, "image.ppm");
     same_files(ref, d, "vox.vlb");
+    same_files(ref, d, "tex.pgm");
 }
 
 static void test_nice(void **state)
