@@ -60,25 +60,12 @@ VL_API void vlObject(void)
     vla_ok();
 }
 
-/* Whether an object of the subtree asked for vlRenderTexture maps. */
-static int wants_textures(const vls_object *o)
-{
-    if (o->n_rtex)
-        return 1;
-    for (int i = 0; i < o->n_children; i++)
-        if (wants_textures(o->children[i]))
-            return 1;
-    return 0;
-}
-
 /* Close a scene: render its image and texture maps and run its
  * voxelisations, as asked. */
 static void end_scene(void)
 {
     vls_scene *s = vla_g.scene;
-    int image = s->has_camera && s->image, render = image;
-    for (int i = 0; i < s->n_objects && !render; i++)
-        render = wants_textures(s->objects[i]);
+    int image = s->has_camera && s->image, render = image || vlr_texture_count(s) > 0;
     vlenum err = ERR_OK;
     char why[VLI_WHY] = "";
 
@@ -90,19 +77,27 @@ static void end_scene(void)
     } else if ((render || s->n_vox) && !vls_prepare(s)) {
         vla_fail(VLA_vlEnd, ERR_BADPARAMS, "an object's transforms are singular");
     } else {
-        /* a lost slave (ERR_PVM) loses nothing: its work was done here, so
-         * the remaining jobs still run; it is reported at the end */
+        /* Every job runs, whatever became of the ones before: one output
+         * that cannot be written loses none of the others, and every
+         * process of a vlParallel run goes through the same jobs (their
+         * work is shared job by job).  The first failure is reported; a
+         * lost slave (ERR_PVM) loses nothing, so it is reported only when
+         * nothing failed. */
         vlenum pvm = ERR_OK;
         char pvm_why[VLI_WHY] = "";
-        for (int i = 0; i <= s->n_vox && err == ERR_OK; i++) {
+        for (int i = 0; i <= s->n_vox; i++) {
+            char one[VLI_WHY] = "";
+            vlenum e = ERR_OK;
             if (i < s->n_vox)
-                err = vlp_voxelize(s, &s->vox[i], why);
+                e = vlp_voxelize(s, &s->vox[i], one);
             else if (render)
-                err = vlr_render(s, why);
-            if (err == ERR_PVM) {
-                pvm = err;
-                snprintf(pvm_why, sizeof pvm_why, "%s", why);
-                err = ERR_OK;
+                e = vlr_render(s, one);
+            if (e == ERR_PVM && pvm == ERR_OK) {
+                pvm = e;
+                snprintf(pvm_why, sizeof pvm_why, "%s", one);
+            } else if (e != ERR_OK && e != ERR_PVM && err == ERR_OK) {
+                err = e;
+                snprintf(why, sizeof why, "%s", one);
             }
         }
         if (err == ERR_OK && pvm != ERR_OK)

@@ -121,6 +121,7 @@ vlenum vlp_voxelize(const vls_scene *s, const vlvoxelize *vz, char why[VLI_WHY])
     if (!vl_mul_size((size_t)vz->dim[0] * vz->dim[1], (size_t)vz->dim[2], &n) ||
         !vl_mul_size(n, j.size * j.k, &bytes) || !(j.out = vl_malloc(bytes))) {
         snprintf(why, VLI_WHY, "no memory for %d x %d x %d voxels", vz->dim[0], vz->dim[1], vz->dim[2]);
+        vlt_skip(1);
         return ERR_INSUFFICIENTMEMORY;
     }
     /* the slabs are the items shared among processes */

@@ -15,7 +15,7 @@
  * A job (vlt_share), numbered by `seq`, the same count in every process:
  *
  *   slave                                   parent
- *   REQ {seq, 2}  ----------------------->  ASSIGN {seq, u, first, count} x2
+ *   REQ {seq, 2, sig}  ------------------>  ASSIGN {seq, u, first, count} x2
  *                                             (or DONE {seq})
  *   compute; RESULT {seq, u, ok} bytes -->  store; ASSIGN one more or DONE
  *   ... until DONE and its queue is empty    computes units itself between
@@ -31,7 +31,9 @@
  * ERR_PVM, its output complete.  A REQ of an earlier job (a slave started
  * late, catching up) is answered DONE at once; a REQ of the next job (a
  * slave told DONE while the parent finishes its own last unit) waits for
- * that job, which the parent then starts by answering it.
+ * that job, which the parent then starts by answering it.  sig (items and
+ * item size) must match the parent's job too: should a process ever skip
+ * a job, the others' units go to nobody but their own job (DONE).
  *
  * At the final vlEnd the parent answers every REQ with DONE until each
  * slave says BYE, then every process finalises MPI.  Open MPI picks its
@@ -67,7 +69,7 @@ typedef struct slave_t {
     int pid;
     int local;                          /* on this host: watched by its pid */
     int told;                           /* told DONE in this job */
-    int early, early_seq;               /* units it asked for in a job ahead */
+    int early, early_seq, early_sig;    /* units it asked for in a job ahead */
     int held[VLT_PREFETCH];             /* units it holds in this job */
     int n_held;
     double last;                        /* time of its latest message */
@@ -340,11 +342,17 @@ vlenum vlt_spawn(const char *machine, const char *file, int argc, char **argv, i
 
 /* ---- jobs: the slave's side ------------------------------------------------ */
 
+/* A job's signature: its items and their size, as every process has them. */
+static int signature(const vlt_work *w)
+{
+    return (int)(((unsigned)w->n * 2654435761u ^ (unsigned)w->size) & 0x7fffffffu);
+}
+
 static vlenum work_for_parent(const vlt_work *w, int seq, char why[VLI_WHY])
 {
-    int req[2] = {seq, VLT_PREFETCH}, queue[VLT_PREFETCH + 1][3], n_queue = 0, done = 0;
+    int req[3] = {seq, VLT_PREFETCH, signature(w)}, queue[VLT_PREFETCH + 1][3], n_queue = 0, done = 0;
     vlenum err = ERR_OK;
-    MPI_Send(req, 2, MPI_INT, 0, T_REQ, g.up);
+    MPI_Send(req, 3, MPI_INT, 0, T_REQ, g.up);
     for (;;) {
         /* take what the parent has said: wait only with nothing to do */
         while (!done) {
@@ -453,7 +461,7 @@ static void answer_early(share *s, slave_t *l)
 {
     if (!l->alive || !l->early_seq || (s && l->early_seq > s->seq))
         return;
-    if (s && l->early_seq == s->seq) {
+    if (s && l->early_seq == s->seq && l->early_sig == signature(s->w)) {
         give(s, l, l->early);
     } else {
         int msg[4] = {l->early_seq, -1, 0, 0};
@@ -490,8 +498,10 @@ static int serve(share *s, slave_t *l)
         if (head[0] > s->seq) {
             l->early = head[1];
             l->early_seq = head[0];
-        } else if (head[0] != s->seq) {
-            int msg[4] = {head[0], -1, 0, 0};   /* catching up: that job is over */
+            l->early_sig = head[2];
+        } else if (head[0] != s->seq || head[2] != signature(s->w)) {
+            /* catching up (that job is over), or not this job */
+            int msg[4] = {head[0], -1, 0, 0};
             const char *why = tell(l, msg, T_DONE);
             if (why)
                 drop(s, l, why);

@@ -5,6 +5,14 @@
 #include "api/api.h"
 #include "parallel/parallel.h"
 
+void vlt_skip(int jobs)
+{
+    vlt_work none = {0};
+    char why[VLI_WHY];
+    for (int i = 0; i < jobs; i++)
+        vlt_share(&none, why);
+}
+
 VL_API void vlParallel(vlstring machine, vlstring filename, vlint argc, vlstring *argv, vlint nice, vlint tasks)
 {
     VLA_ENTER(vlParallel);

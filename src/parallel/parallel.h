@@ -6,7 +6,8 @@
  * user started, or rank 0 under mpirun) and its slaves (spawned by
  * vlParallel, or ranks 1..N-1).  Each builds the same scenes; when a scene
  * closes, every process calls vlt_share for each job (each voxelisation,
- * the image, each vlRenderTexture map) in the same order.  In the parent, vlt_share hands the
+ * the image, each vlRenderTexture map) in the same order, or vlt_skip for
+ * a job it cannot run (no memory for it).  In the parent, vlt_share hands the
  * job's units out dynamically to itself and the slaves and gathers the
  * slaves' bytes into the output; in a slave it computes the units the
  * parent hands it and sends their bytes back; the parent alone writes
@@ -52,5 +53,8 @@ vlenum vlt_spawn(const char *machine, const char *file, int argc, char **argv, i
  * error; or, in the parent, ERR_PVM when a slave failed (its units were
  * computed again locally, so out is still complete). */
 vlenum vlt_share(const vlt_work *w, char why[VLI_WHY]);
+/* The next `jobs` jobs, which this process cannot run: shared with no
+ * items, so that every process still counts the same jobs. */
+void vlt_skip(int jobs);
 
 #endif

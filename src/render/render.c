@@ -201,11 +201,13 @@ static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
     ij.bpp = (size_t)ij.channels * (ij.pfm ? sizeof(float) : (size_t)ij.bits / 8);
     if (!vl_mul_size((size_t)s->w * (size_t)s->h, ij.bpp, &n)) {
         snprintf(why, VLI_WHY, "image %d x %d is too large", s->w, s->h);
+        vlt_skip(1);
         return ERR_INSUFFICIENTMEMORY;
     }
     unsigned char *px = vl_calloc(n, 1);
     if (!px) {
         snprintf(why, VLI_WHY, "no memory for a %d x %d image", s->w, s->h);
+        vlt_skip(1);
         return ERR_INSUFFICIENTMEMORY;
     }
     ij.px = px;
@@ -239,6 +241,7 @@ vlenum vlr_render(const vls_scene *s, char why[VLI_WHY])
     vlr_ctx c;
     if (!vlr_ctx_init(&c, s)) {
         snprintf(why, VLI_WHY, "no memory for the render context");
+        vlt_skip((s->has_camera && s->image) + vlr_texture_count(s));
         return ERR_INSUFFICIENTMEMORY;
     }
     vlenum e = ERR_OK;
@@ -247,7 +250,7 @@ vlenum vlr_render(const vls_scene *s, char why[VLI_WHY])
     /* the texture maps are shared jobs too: every process goes through
      * them, whatever became of the image, so that the jobs stay in step */
     char twhy[VLI_WHY] = "";
-    vlenum te = vlr_textures(&c, e == ERR_OK || e == ERR_PVM, twhy);
+    vlenum te = vlr_textures(&c, twhy);
     if ((e == ERR_OK || e == ERR_PVM) && te != ERR_OK && (te != ERR_PVM || e == ERR_OK)) {
         e = te;
         snprintf(why, VLI_WHY, "%s", twhy);

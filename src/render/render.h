@@ -20,4 +20,8 @@
  * ERR_INSUFFICIENTMEMORY, with a reason in why. */
 vlenum vlr_render(const vls_scene *s, char why[VLI_WHY]);
 
+/* The vlRenderTexture maps of scene s's objects, children included (each
+ * one of vlr_render's shared jobs). */
+int vlr_texture_count(const vls_scene *s);
+
 #endif

@@ -25,9 +25,9 @@
  * A map's rows are shared among processes as the image's are (vlt_share):
  * every process walks the same maps in the same order and calls vlt_share
  * once for each, so the jobs stay in step; the parent writes the file.
- * After a failure (the image's, or a map's) the parent shares the
- * remaining maps with no rows and writes nothing more; slaves still go
- * through them (they are told there is nothing to do).
+ * Each map is made whatever became of the image and the maps before it
+ * (the first failure is reported); a process without memory for a map
+ * shares no rows of it (its job's signature then differs: parallel.h).
  */
 #include <math.h>
 #include <stdint.h>
@@ -36,6 +36,7 @@
 
 #include "model/sweep.h"
 #include "parallel/parallel.h"
+#include "render/render.h"
 #include "render/trace.h"
 
 #define VLR_BISECT 24
@@ -157,7 +158,6 @@ static vlenum tex_rows(void *ctx, int first, int count, char why[VLI_WHY])
 
 /* What the maps have come to so far. */
 typedef struct tex_state {
-    int go;                       /* compute and write (else keep in step only) */
     vlenum err;                   /* the first failure */
     vlenum pvm;                   /* ERR_PVM: a slave was lost on the way */
 } tex_state;
@@ -170,18 +170,15 @@ static void one_map(const vlr_ctx *c, const vls_object *o, const vls_rtex *rt, t
     size_t n, row = (size_t)rt->w * (size_t)bits / 8;
     tex_job tj = {c, o, rt, c->s->ss > 0 ? c->s->ss : 1, NULL};
     char msg[VLI_WHY] = "";
-    if (st->go && vl_mul_size(row, (size_t)rt->h, &n))
+    if (vl_mul_size(row, (size_t)rt->h, &n))
         tj.px = vl_malloc(n);
-    /* the parent hands out no rows once it has failed or has no memory;
-     * a slave without memory fails the rows it is given (done again by
-     * the parent) */
     vlt_work wk = {tj.px ? rt->h : 0, 0, row, tex_rows, tj.px, &tj};
     vlenum e = vlt_share(&wk, msg);
-    if (st->go && !tj.px) {
+    if (!tj.px) {
         snprintf(msg, sizeof msg, "no memory for a %d x %d texture", rt->w, rt->h);
         e = ERR_INSUFFICIENTMEMORY;
     }
-    if ((e == ERR_OK || e == ERR_PVM) && st->go && vlt_is_parent()) {
+    if ((e == ERR_OK || e == ERR_PVM) && vlt_is_parent()) {
         char wwhy[VLI_WHY] = "";
         vlenum we = vli_image_write(rt->filename, rt->w, rt->h, 1, bits, tj.px, wwhy);
         if (we != ERR_OK) {
@@ -195,7 +192,6 @@ static void one_map(const vlr_ctx *c, const vls_object *o, const vls_rtex *rt, t
         snprintf(why, VLI_WHY, "%s", msg);
     } else if (e != ERR_OK && e != ERR_PVM && st->err == ERR_OK) {
         st->err = e;
-        st->go = 0;
         snprintf(why, VLI_WHY, "%s", msg);
     }
 }
@@ -208,9 +204,25 @@ static void object_textures(const vlr_ctx *c, const vls_object *o, tex_state *st
         object_textures(c, o->children[i], st, why);
 }
 
-vlenum vlr_textures(const vlr_ctx *c, int go, char why[VLI_WHY])
+static int object_maps(const vls_object *o)
 {
-    tex_state st = {go, ERR_OK, ERR_OK};
+    int n = o->n_rtex;
+    for (int i = 0; i < o->n_children; i++)
+        n += object_maps(o->children[i]);
+    return n;
+}
+
+int vlr_texture_count(const vls_scene *s)
+{
+    int n = 0;
+    for (int i = 0; i < s->n_objects; i++)
+        n += object_maps(s->objects[i]);
+    return n;
+}
+
+vlenum vlr_textures(const vlr_ctx *c, char why[VLI_WHY])
+{
+    tex_state st = {ERR_OK, ERR_OK};
     for (int i = 0; i < c->s->n_objects; i++)
         object_textures(c, c->s->objects[i], &st, why);
     return st.err != ERR_OK ? st.err : st.pvm;

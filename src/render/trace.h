@@ -163,12 +163,11 @@ void vlr_shade_ambient(const vlr_ctx *c, const vlr_obj *ob, const vlp_sample *s,
  * (children too), super-sampled as the image, each map's rows shared
  * among the processes (vlt_share, one job a map, in the same order in
  * every process); the parent writes them.  Every process calls it for
- * every scene that renders; with go 0 (an earlier job of the scene
- * failed) the parent computes and writes nothing but keeps its slaves in
- * step.  ERR_OK, ERR_PVM (a slave was lost; the maps are complete),
- * ERR_FILEERROR (no partial file) or ERR_INSUFFICIENTMEMORY, with a
- * reason in why; after a failure no later map is written. */
-vlenum vlr_textures(const vlr_ctx *c, int go, char why[VLI_WHY]);
+ * every scene that renders; each map is made even after a failure.
+ * ERR_OK, ERR_PVM (a slave was lost; the maps are complete),
+ * ERR_FILEERROR (no partial file) or ERR_INSUFFICIENTMEMORY (the first
+ * failure), with a reason in why. */
+vlenum vlr_textures(const vlr_ctx *c, char why[VLI_WHY]);
 
 /* ---- tiles (tiles.c) ----------------------------------------------------------- */
 

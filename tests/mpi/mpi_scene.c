@@ -12,6 +12,8 @@
  *        missing  vlParallel of a program that does not exist
  *        nohost   vlParallel on a host that does not exist
  *        die      a slave dies in its first field function
+ *        idle     a slave dies before the scene, holding no work
+ *        badvox   the voxelisation goes to a folder that does not exist
  *        nice     vlParallel with nice 7; each slave writes DIR/nice-PID
  */
 #include <math.h>
@@ -76,6 +78,8 @@ int main(int argc, char **argv)
         vlParallel((vlstring)host, (vlstring)prog, 3, argv + 1, !strcmp(mode, "nice") ? 7 : 0, tasks);
         par = vlError();
     }
+    if (!vlIsParent() && !strcmp(mode, "idle"))
+        _exit(3);
     if (!vlIsParent() && !strcmp(mode, "nice")) {
         snprintf(path, sizeof path, "%s/nice-%d", dir, (int)getpid());
         FILE *f = fopen(path, "w");
@@ -93,7 +97,7 @@ int main(int argc, char **argv)
     vlAmbient(1., 1., 1., .3);
     vlToggle(VL_RECEIVESHADOWS, VL_TRUE);
     vlvoxelize vz = {VL_O | VL_F, {0, 0, 0}, {100, 100, 100}, -1, 1, {12, 10, 9}, VL_FLOAT, VL_LITTLE, NULL};
-    snprintf(path, sizeof path, "%s/vox.vlb", dir);
+    snprintf(path, sizeof path, "%s/%svox.vlb", dir, !strcmp(mode, "badvox") ? "missing/" : "");
     vz.filename = path;
     vlVoxelize(&vz);
     vlObject();                                  /* the ball */

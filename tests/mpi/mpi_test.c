@@ -146,6 +146,25 @@ static void test_dying_slave(void **state)
     same_files(ref, d, "tex.pgm");
 }
 
+/* A slave that ends holding no work (the parent must not wait on it,
+ * nor be taken down with it), and a parent whose voxelisation cannot be
+ * written (the image and map after it are made all the same, the slaves
+ * still in step with it). */
+static void test_idle_death_and_failed_write(void **state)
+{
+    (void)state;
+    const char *ref = reference();
+    const char *d = run("idle", "", 2, "idle");
+    result_is(d, "parallel=ERR_OK end=ERR_PVM");
+    same_files(ref, d, "image.ppm");
+    same_files(ref, d, "vox.vlb");
+    same_files(ref, d, "tex.pgm");
+    d = run("badvox", "", 2, "badvox");
+    result_is(d, "parallel=ERR_OK end=ERR_FILEERROR");
+    same_files(ref, d, "image.ppm");
+    same_files(ref, d, "tex.pgm");
+}
+
 static void test_nice(void **state)
 {
     (void)state;
@@ -182,6 +201,7 @@ int main(void)
         cmocka_unit_test(test_mpirun_identical),
         cmocka_unit_test(test_missing_program_and_host),
         cmocka_unit_test(test_dying_slave),
+        cmocka_unit_test(test_idle_death_and_failed_write),
         cmocka_unit_test(test_nice),
     };
     const struct CMUnitTest without[] = {
