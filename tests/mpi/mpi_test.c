@@ -96,16 +96,27 @@ static const char *reference(void)
     return ref;
 }
 
+/* Run MODE with `how` and `tasks` into folder name: it must report
+ * `want`, and each file of the NULL-terminated list must equal the
+ * one-process reference's. */
+static const char *expect(const char *name, const char *how, int tasks, const char *mode,
+                          const char *want, const char *const *files)
+{
+    const char *ref = reference(), *d = run(name, how, tasks, mode);
+    result_is(d, want);
+    for (; *files; files++)
+        same_files(ref, d, *files);
+    return d;
+}
+
+static const char *const all[] = {"image.ppm", "vox.vlb", "tex.pgm", NULL};
+
 static void test_spawned_slaves_identical(void **state)
 {
     (void)state;
-    const char *ref = reference();
     for (int tasks = 1; tasks <= 2; tasks++) {
-        const char *d = run(tasks == 1 ? "two" : "three", "", tasks, "normal");
-        result_is(d, "parallel=ERR_OK end=ERR_OK");
-        same_files(ref, d, "image.ppm");
-        same_files(ref, d, "vox.vlb");
-        same_files(ref, d, "tex.pgm");
+        const char *d = expect(tasks == 1 ? "two" : "three", "", tasks, "normal",
+                               "parallel=ERR_OK end=ERR_OK", all);
         print_message("%d slave(s): %d computed texels\n", tasks, marks(d, "tex-"));
     }
 }
@@ -113,37 +124,23 @@ static void test_spawned_slaves_identical(void **state)
 static void test_mpirun_identical(void **state)
 {
     (void)state;
-    const char *ref = reference();
-    const char *d = run("spmd", "mpirun -np 3", 0, "normal");
-    result_is(d, "parallel=ERR_OK end=ERR_OK");
-    same_files(ref, d, "image.ppm");
-    same_files(ref, d, "vox.vlb");
-    same_files(ref, d, "tex.pgm");
+    const char *d = expect("spmd", "mpirun -np 3", 0, "normal", "parallel=ERR_OK end=ERR_OK", all);
     print_message("mpirun -np 3: %d ranks computed texels\n", marks(d, "tex-"));
 }
+
+static const char *const pictures[] = {"image.ppm", "tex.pgm", NULL};
 
 static void test_missing_program_and_host(void **state)
 {
     (void)state;
-    const char *ref = reference();
-    const char *d = run("missing", "", 2, "missing");
-    result_is(d, "parallel=ERR_PVM end=ERR_OK");
-    same_files(ref, d, "image.ppm");
-    same_files(ref, d, "tex.pgm");
-    d = run("nohost", "", 1, "nohost");
-    result_is(d, "parallel=ERR_PVM end=ERR_OK");
-    same_files(ref, d, "image.ppm");
+    expect("missing", "", 2, "missing", "parallel=ERR_PVM end=ERR_OK", all);
+    expect("nohost", "", 1, "nohost", "parallel=ERR_PVM end=ERR_OK", all);
 }
 
 static void test_dying_slave(void **state)
 {
     (void)state;
-    const char *ref = reference();
-    const char *d = run("die", "", 2, "die");
-    result_is(d, "parallel=ERR_OK end=ERR_PVM");
-    same_files(ref, d, "image.ppm");
-    same_files(ref, d, "vox.vlb");
-    same_files(ref, d, "tex.pgm");
+    expect("die", "", 2, "die", "parallel=ERR_OK end=ERR_PVM", all);
 }
 
 /* A slave that ends holding no work (the parent must not wait on it,
@@ -153,16 +150,8 @@ static void test_dying_slave(void **state)
 static void test_idle_death_and_failed_write(void **state)
 {
     (void)state;
-    const char *ref = reference();
-    const char *d = run("idle", "", 2, "idle");
-    result_is(d, "parallel=ERR_OK end=ERR_PVM");
-    same_files(ref, d, "image.ppm");
-    same_files(ref, d, "vox.vlb");
-    same_files(ref, d, "tex.pgm");
-    d = run("badvox", "", 2, "badvox");
-    result_is(d, "parallel=ERR_OK end=ERR_FILEERROR");
-    same_files(ref, d, "image.ppm");
-    same_files(ref, d, "tex.pgm");
+    expect("idle", "", 2, "idle", "parallel=ERR_OK end=ERR_PVM", all);
+    expect("badvox", "", 2, "badvox", "parallel=ERR_OK end=ERR_FILEERROR", pictures);
 }
 
 static void test_nice(void **state)
