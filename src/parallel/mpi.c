@@ -508,6 +508,11 @@ static int serve(share *s, slave_t *l)
         } else {
             give(s, l, head[1]);
         }
+    } else if (st.MPI_TAG == T_BYE) {
+        /* it left its last job early (told DONE while the parent finished
+         * its own units) and has reached the final vlEnd: nothing more
+         * will come from it, and vlt_finish must not wait for this BYE */
+        l->alive = 0;
     } else if (st.MPI_TAG == T_RESULT && head[0] == s->seq) {
         int u = head[1], held = 0;
         for (int i = 0; i < l->n_held; i++)
@@ -650,6 +655,10 @@ void vlt_finish(void)
             if (waiting)
                 nap();
         }
+        for (int i = 0; i < g.n_links && getenv("VL_DEBUG"); i++)
+            if (g.links[i].alive)
+                fprintf(stderr, "vlib: slave %d (pid %d) did not say goodbye within %g s\n",
+                        g.links[i].rank, g.links[i].pid, timeout());
     }
     vl_free(g.links);
     vl_free(g.buf);

@@ -20,7 +20,7 @@
  * hosts' other interfaces lead nowhere) */
 #define MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " \
                 "OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_btl_vader_single_copy_mechanism=none " \
-                "OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_oob_tcp_if_include=lo VL_PARALLEL_TIMEOUT=20 "
+                "OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_oob_tcp_if_include=lo VL_PARALLEL_TIMEOUT=20 VL_DEBUG=1 "
 
 static const char *run(const char *name, const char *how, int tasks, const char *mode)
 {
@@ -97,13 +97,19 @@ static const char *reference(void)
 }
 
 /* Run MODE with `how` and `tasks` into folder name: it must report
- * `want`, and each file of the NULL-terminated list must equal the
- * one-process reference's. */
+ * `want`, each file of the NULL-terminated list must equal the
+ * one-process reference's, and the parent must not have waited out the
+ * time limit for a slave's goodbye (a slave that has left is noticed). */
 static const char *expect(const char *name, const char *how, int tasks, const char *mode,
                           const char *want, const char *const *files)
 {
     const char *ref = reference(), *d = run(name, how, tasks, mode);
     result_is(d, want);
+    char *log = file_in(d, "log", NULL);
+    if (strstr(log, "did not say goodbye"))
+        fprintf(stderr, "%s/log:\n%s", d, log);
+    assert_null(strstr(log, "did not say goodbye"));
+    free(log);
     for (; *files; files++)
         same_files(ref, d, *files);
     return d;
