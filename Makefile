@@ -1,6 +1,7 @@
 # vlib - the two commands of the README, and the benchmark.
 #   make run    build, then render the demo scenes into out/
-#   make check  build with warnings as errors, then run every test
+#   make check  build with warnings as errors, then run every test (and the
+#               sanitizer and fuzz builds: see "reliability" below)
 #   make bench  build, then measure vlib against its peers (bench/)
 #   make gallery  make run, then docs/gallery/ and the README's gallery
 # Each installs the Debian packages it needs when they are missing (as root;
@@ -51,6 +52,65 @@ build: deps $(BUILD)/CMakeCache.txt
 
 check: deps-check build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	$(MAKE) --no-print-directory check-asan check-tsan check-fuzz
+
+# ---- reliability (fuzz/, tests/fault, tests/slow) ---------------------------
+# make check also runs the whole suite built with AddressSanitizer and
+# UndefinedBehaviorSanitizer (ASAN_BUILD; its leak checker covers the fault
+# tests), the render tests built with ThreadSanitizer (TSAN_BUILD), and each
+# libFuzzer target for FUZZ_CHECK_SECONDS (FUZZ_BUILD, clang).
+#   make fuzz      each fuzz target for FUZZ_SECONDS (crashes: FUZZ_BUILD/fuzz/artifacts)
+#   make valgrind  each example under valgrind memcheck, into OUT
+ASAN_BUILD ?= build-asan
+TSAN_BUILD ?= build-tsan
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_CHECK_SECONDS ?= 5
+DEBS_FUZZ = clang libclang-rt-14-dev
+DEBS_VALGRIND = valgrind
+SAN_CMAKE = -DVLIB_WERROR=OFF -DVLIB_EXAMPLES=OFF -DVLIB_TOOLS=OFF -DVLIB_BENCH=OFF
+SAN_ENV = LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fault/lsan.supp \
+          UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+FUZZ_CMAKE = -DVLIB_FUZZ=ON -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+             -DBUILD_TESTING=OFF -DVLIB_EXAMPLES=OFF -DVLIB_TOOLS=OFF -DVLIB_BENCH=OFF
+RENDER_TESTS = $(basename $(notdir $(wildcard tests/render/test_*.c)))
+
+.PHONY: check-asan check-tsan check-fuzz fuzz fuzz-build valgrind deps-fuzz deps-valgrind
+
+deps-fuzz: deps
+	$(call need_debs,$(DEBS_FUZZ))
+
+deps-valgrind: deps
+	$(call need_debs,$(DEBS_VALGRIND))
+
+# Not under ASan: the install test (its consumers are built without the
+# sanitizer and cannot link an instrumented libvlib); and the MPI tests run
+# without the leak checker: Open MPI's memory at exit belongs to plugins it
+# has unloaded, which no suppression can name.
+check-asan: deps-check
+	@[ -f $(ASAN_BUILD)/CMakeCache.txt ] || cmake -S . -B $(ASAN_BUILD) -DVLIB_ASAN=ON $(SAN_CMAKE)
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	cd $(ASAN_BUILD) && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -LE '^(install|mpi)$$'
+	cd $(ASAN_BUILD) && $(SAN_ENV) ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j $(JOBS) -L '^mpi$$'
+
+check-tsan: deps
+	@[ -f $(TSAN_BUILD)/CMakeCache.txt ] || cmake -S . -B $(TSAN_BUILD) -DVLIB_TSAN=ON $(SAN_CMAKE)
+	cmake --build $(TSAN_BUILD) -j $(JOBS) --target $(RENDER_TESTS)
+	cd $(TSAN_BUILD) && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -L render -j $(JOBS)
+
+fuzz-build: deps-fuzz
+	@[ -f $(FUZZ_BUILD)/CMakeCache.txt ] || cmake -S . -B $(FUZZ_BUILD) $(FUZZ_CMAKE)
+	cmake --build $(FUZZ_BUILD) -j $(JOBS)
+
+check-fuzz: fuzz-build
+	cd $(FUZZ_BUILD) && FUZZ_SECONDS=$(FUZZ_CHECK_SECONDS) ctest --output-on-failure -L fuzz -j $(JOBS)
+
+fuzz: fuzz-build
+	cd $(FUZZ_BUILD) && FUZZ_SECONDS=$(FUZZ_SECONDS) ctest -V -L fuzz -j $(JOBS) \
+	  --timeout $$(( $(FUZZ_SECONDS) + 300 ))
+
+valgrind: deps-valgrind build
+	sh tests/fault/valgrind.sh $(BUILD) $(OUT) $(JOBS)
 
 # the programs of examples/gallery.txt, in its order; the MRI ones fetch
 # their data into $(OUT) first (examples/mri/fetch.sh)

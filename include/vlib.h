@@ -43,6 +43,15 @@
  * filter clamps to the edge voxels, outside [0,1]^3 a dataset reads 0.
  * Images (templates, textures) follow the same rule in two dimensions, row
  * 0 of the file being the top (largest v).
+ *
+ * Limits (docs/reference/limits.md): images written are at most 65536 x
+ * 65536 pixels; an image read (PNG, JPEG, ...) may hold at most 4096 times
+ * its file's size in bytes of pixels (plus 1 MiB); a volume read has
+ * dimensions up to INT_MAX whose product of X Y Z, channels and value size
+ * fits in size_t, all of its data in the file; voxelisations are at most
+ * 65536 points an axis; free-form control points at most 1e150 in
+ * magnitude.  Past a limit: ERR_BADPARAMS (argument) or ERR_FILEERROR
+ * (file); memory running out is ERR_INSUFFICIENTMEMORY, never a crash.
  */
 #ifndef VLIB_H
 #define VLIB_H
@@ -277,7 +286,7 @@ VL_API void vlFlipPlane(vlbool x, vlbool y, vlbool z);       /* 3: negate world 
 
 VL_API void vlSTF(void (*stf)(vlvector p, void *misc), void *misc); /* 3: spatial transfer function, chained in order; ERR_BADPARAMS NULL */
 VL_API void vlBoundary(vlfloat bx, vlfloat by, vlfloat bz);          /* 3: scale the sampled region about the domain centre; ERR_BADPARAMS non-positive */
-VL_API void vlFreeForm(vlvector controls[4][4][4], vlint cells);    /* 3: tri-cubic Bezier deformation; ERR_BADPARAMS NULL or cells <= 0 */
+VL_API void vlFreeForm(vlvector controls[4][4][4], vlint cells);    /* 3: tri-cubic Bezier deformation; ERR_BADPARAMS NULL, cells <= 0, a control point not finite or beyond +-1e150 */
 VL_API vlbool vlProject(vlvector p);                                 /* 5: move p along -N onto a vlSurface level; VL_FALSE if none */
 
 /* ---- Rendering parameters --------------------------------------------- */

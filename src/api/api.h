@@ -46,6 +46,12 @@
 #define VLA_SBLOCK (VLA_TOP | VLA_SCENE | VLA_OBJECT)    /* vlEnd */
 #define VLA_SOBJ   (VLA_SCENE | VLA_OBJECT)              /* vlObject */
 
+/* Largest magnitude of a free-form control point (vlFreeForm): beyond
+ * it the deformation's acceleration grid and the object's bounds would
+ * overflow to infinity and NaN.  Refused as ERR_BADPARAMS, as an infinite
+ * value is (docs/reference/limits.md). */
+#define VLA_MAX_COORD 1e150
+
 /* The command table: name and scope, one entry per command of API.md. */
 #define VLA_COMMANDS(X)                                                       \
     X(vlInit, 0) X(vlEnd, VLA_SBLOCK) X(vlScene, VLA_S1) X(vlObject, VLA_SOBJ) \

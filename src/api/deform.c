@@ -38,8 +38,9 @@ VL_API void vlFreeForm(vlvector controls[4][4][4], vlint cells)
         VLA_FAIL(vlFreeForm, ERR_BADPARAMS, "needs control points and cells > 0 (cells %d)", cells);
     for (int i = 0; i < 64; i++)
         for (int a = 0; a < 3; a++)
-            if (!isfinite(controls[i / 16][(i / 4) % 4][i % 4][a]))
-                VLA_FAIL(vlFreeForm, ERR_BADPARAMS, "control point %d is not finite", i);
+            if (!(fabs(controls[i / 16][(i / 4) % 4][i % 4][a]) <= VLA_MAX_COORD))
+                VLA_FAIL(vlFreeForm, ERR_BADPARAMS, "control point %d is not finite or beyond +-%g", i,
+                         VLA_MAX_COORD);
     vls_object *o = vla_g.object;
     vls_ffd *slot = VL_PUSH(o->ffd, o->n_ffd, o->cap_ffd);
     if (!slot)

@@ -6,6 +6,7 @@
  * the op is appended to the object's program; in a field function it runs
  * at once on the current sample, if the function may set those fields.
  */
+#include <limits.h>
 #include <math.h>
 
 #include "api/api.h"
@@ -279,7 +280,9 @@ VL_API void vlLoad(vlint id, vlstring filename)
     vlenum err = vli_load(filename, &ds, &k, why);
     if (err != ERR_OK)
         VLA_FAIL(vlLoad, err, "%s: %s", filename, why);
-    vlenum fail = ERR_OK;
+    /* a k-channel file takes ids id .. id + k - 1: past INT_MAX none can
+     * be free (and id + c would overflow) */
+    vlenum fail = k > 1 && id > INT_MAX - (k - 1) ? ERR_BADID : ERR_OK;
     for (int c = 1; c < k && !fail; c++)
         if (vla_find(VLS_DATASET, id + c))
             fail = ERR_BADID;
@@ -304,8 +307,8 @@ VL_API void vlLoad(vlint id, vlstring filename)
             vld_store_release(ds[c].store);
         vl_free(ds);
         if (fail == ERR_BADID)
-            VLA_FAIL(vlLoad, ERR_BADID, "%s has %d channels; dataset ids %d..%d are not all free",
-                     filename, k, id, id + k - 1);
+            VLA_FAIL(vlLoad, ERR_BADID, "%s has %d channels; dataset ids %d..%lld are not all free",
+                     filename, k, id, (long long)id + k - 1);   /* past INT_MAX too */
         VLA_FAIL(vlLoad, fail, "no memory for %s", filename);
     }
     vl_free(ds);

@@ -200,9 +200,122 @@ static const char *stb_format(FILE *f)
     return "TGA";
 }
 
+/* What stb is not shown.  stb_image (2.27, Debian 12's libstb) trusts
+ * its input in three ways that a hostile file turns into harm, so these
+ * checks run before any stbi_ call:
+ *   - a JPEG Huffman table (DHT) whose 16 code counts add up to more than
+ *     256 makes stbi__build_huffman write past its 257-entry table (stb
+ *     issues 1289 and 1291, fixed in 2.28): every DHT segment stb could
+ *     reach is checked (jpeg_tables_ok);
+ *   - a PNG chunk's length is believed, and stb grows its buffer to it
+ *     (up to 1 GB) before reading: a chunk must fit in the file
+ *     (png_chunks_ok);
+ *   - the image size of the header is believed: a 27-byte TGA claiming
+ *     12305 x 12810 x 4 has stb allocate 630 MB and decode zeros past the
+ *     end.  No format stb reads packs more than about 2730 bytes of pixels
+ *     into one byte of file (deflate about 1032:1, GIF's LZW 2730:1), so
+ *     an image of more than 4096 times the file's size (plus 1 MiB) is
+ *     refused (VLI_STB_RATIO; docs/reference/limits.md). */
+#define VLI_STB_RATIO 4096.0
+
+/* Walk a JPEG from its start as stb's parser can: segments with a length
+ * are skipped (a DHT's tables checked), entropy-coded data is scanned for
+ * the next marker (FF then a byte that is not 00, a fill FF or a restart),
+ * bytes between segments are skipped one by one, up to EOI.  0 when a DHT
+ * table holds more than 256 codes or runs past its segment. */
+static int jpeg_tables_ok(FILE *f)
+{
+    int c;
+    while ((c = getc(f)) != EOF) {
+        if (c != 0xff)
+            continue;
+        while ((c = getc(f)) == 0xff)
+            continue;
+        if (c == EOF || c == 0xd9)                  /* EOI: stb reads no further */
+            break;
+        if (c == 0x00 || c == 0x01 || (c >= 0xd0 && c <= 0xd8))
+            continue;                               /* stuffing, TEM, RSTn, SOI: no length */
+        int hi = getc(f), lo = getc(f);
+        if (hi == EOF || lo == EOF)
+            break;
+        long len = (long)(hi << 8 | lo) - 2;
+        if (c != 0xc4) {
+            if (len > 0 && fseek(f, len, SEEK_CUR) != 0)
+                break;
+            continue;                               /* after SOS: the scan is scanned */
+        }
+        while (len > 0) {
+            int q = getc(f), n = 0;
+            for (int i = 0; i < 16; i++) {
+                int b = getc(f);
+                n += b == EOF ? 0 : b;              /* stb reads zeros past the end */
+            }
+            if (n > 256 || 17 + n > len)
+                return 0;
+            if (q == EOF || fseek(f, n, SEEK_CUR) != 0)
+                return 1;
+            len -= 17 + n;
+        }
+    }
+    return 1;
+}
+
+/* Every chunk of a PNG (f after its signature) up to IEND fits in the
+ * file of `size` bytes. */
+static int png_chunks_ok(FILE *f, uintmax_t size)
+{
+    uintmax_t at = 8;
+    unsigned char b[8];
+    while (at + 8 <= size) {
+        if (fseek(f, (long)at, SEEK_SET) != 0 || fread(b, 1, 8, f) != 8)
+            return 0;
+        uintmax_t len = (uintmax_t)b[0] << 24 | (uintmax_t)b[1] << 16 | (uintmax_t)b[2] << 8 | b[3];
+        if (len > size - at - 8 || size - at - 8 - len < 4)
+            return 0;                                 /* data and CRC past the end */
+        if (memcmp(b + 4, "IEND", 4) == 0)
+            return 1;
+        at += 12 + len;
+    }
+    return 1;                                         /* no IEND: stb refuses it */
+}
+
+/* ERR_OK when f (a file stb is to read, `size` bytes) passes the checks
+ * above; f is left at its start. */
+static vlenum stb_precheck(FILE *f, uintmax_t size, char why[VLI_WHY])
+{
+    unsigned char b[8] = {0};
+    size_t n = fread(b, 1, sizeof b, f);
+    rewind(f);
+    int ok = 1;
+    if (n >= 1 && b[0] == 0xff) {                     /* stb skips fill bytes before SOI */
+        ok = jpeg_tables_ok(f);
+        rewind(f);
+        if (!ok)
+            return vli_fail(why, ERR_FILEERROR, "bad JPEG Huffman table");
+    }
+    if (n == 8 && memcmp(b, "\x89PNG\r\n\x1a\n", 8) == 0) {
+        ok = png_chunks_ok(f, size);
+        rewind(f);
+        if (!ok)
+            return vli_fail(why, ERR_FILEERROR, "bad PNG: a chunk runs past the end of the file");
+    }
+    int w, h, c;
+    if (stbi_info_from_file(f, &w, &h, &c)) {
+        rewind(f);
+        if ((double)w * h * c > VLI_STB_RATIO * (double)size + (1 << 20))
+            return vli_fail(why, ERR_FILEERROR, "%d x %d pixels of %d channels cannot be in %ju bytes", w,
+                            h, c, size);
+    }
+    rewind(f);
+    return ERR_OK;
+}
+
 vlenum vli_stb_read(vli_file *src, vld_dataset **out, int *k, char why[VLI_WHY])
 {
     FILE *f = src->f;
+    vlenum pre = stb_precheck(f, src->size, why);
+    if (pre != ERR_OK)
+        return pre;
     const char *name = stb_format(f);
     int w, h, c, wide = stbi_is_16_bit_from_file(f);
     void *px = wide ? (void *)stbi_load_from_file_16(f, &w, &h, &c, 0)

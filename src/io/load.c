@@ -136,7 +136,9 @@ static reader reader_of(const unsigned char *b, size_t n, const vli_file *src)
     /* a VLB header may open with comment lines; no other format starts with '#' */
     if ((n >= 6 && memcmp(b, "VLIB.1", 6) == 0) || (n >= 1 && b[0] == '#'))
         return vli_vlb_read;
-    if (n >= 3 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6' && b[2] && strchr(" \t\r\n#", b[2]))
+    /* every "P1".."P6" file goes to vlib's PNM reader, which refuses a bad
+     * header: stb's (2.27) overflows an int on a long number */
+    if (n >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6')
         return vli_pnm_read;
     if (n >= 8 && memcmp(b, "NRRD000", 7) == 0 && b[7] >= '1' && b[7] <= '9')
         return vli_nrrd_read;

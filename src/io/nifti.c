@@ -106,6 +106,18 @@ static int datatype_ok(int datatype, char why[VLI_WHY])
     return 0;
 }
 
+/* Whether the header's dim[0] is 1 .. 7; why set if not.  nifticlib
+ * decides from dim[0] whether a header needs swapping: outside that range
+ * it swaps a header vlib has already put in native order, then complains
+ * on stderr about the dimensions it made ("bad dim[1]"). */
+static int dims_ok(int ver, long long ndim, char why[VLI_WHY])
+{
+    if (ndim >= 1 && ndim <= 7)
+        return 1;
+    vli_fail(why, ERR_FILEERROR, "bad NIfTI-%d header (dim[0] %lld is not 1 .. 7)", ver, ndim);
+    return 0;
+}
+
 /* nim, with why set when nifticlib could not make it. */
 static nifti_image *converted(nifti_image *nim, char why[VLI_WHY])
 {
@@ -129,7 +141,7 @@ static nifti_image *read_header(znzFile z, const char *path, int *ver, int *swap
         *swapped = h.sizeof_hdr != 348;
         if (*swapped)
             swap_nifti_header(&h, 1);
-        if (!datatype_ok(h.datatype, why))
+        if (!datatype_ok(h.datatype, why) || !dims_ok(*ver, h.dim[0], why))
             return NULL;
         if (nifti_hdr1_looks_good(&h))
             return converted(nifti_convert_n1hdr2nim(h, path), why);
@@ -139,7 +151,7 @@ static nifti_image *read_header(znzFile z, const char *path, int *ver, int *swap
         *swapped = h.sizeof_hdr != 540;
         if (*swapped)
             swap_nifti_header(&h, 2);
-        if (!datatype_ok(h.datatype, why))
+        if (!datatype_ok(h.datatype, why) || !dims_ok(*ver, h.dim[0], why))
             return NULL;
         if (nifti_hdr2_looks_good(&h))
             return converted(nifti_convert_n2hdr2nim(h, path), why);

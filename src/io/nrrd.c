@@ -33,6 +33,7 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <unistd.h>
 
 #include "io/io.h"
@@ -316,8 +317,51 @@ static vlenum read_in_c(void *misc)
     return read_locked(r->src, r->out, r->k, r->why);
 }
 
+/* Headers teem would refuse only after leaking memory (libteem2
+ * 1.12.0~20160122, nrrdRead, 8 KB each time; LeakSanitizer): a magic line
+ * with more after "NRRD000n" (teem then tries its other formats on the
+ * file), and a per-axis field before "dimension:".  Both are malformed
+ * (the NRRD format wants the dimension first), so they are refused here,
+ * before teem sees them.  Reads the header lines of f, which is left at
+ * its start; ERR_OK when teem may have it. */
+static vlenum header_precheck(FILE *f, char why[VLI_WHY])
+{
+    static const char *const per_axis[] = {
+        "sizes", "spacings", "thicknesses", "axis mins", "axismins", "axis maxs", "axismaxs",
+        "centers", "centerings", "labels", "units", "kinds", "space directions",
+    };
+    char line[512];
+    vlenum e = ERR_OK;
+    rewind(f);
+    if (!fgets(line, sizeof line, f) || strlen(line) < 9 || memcmp(line, "NRRD000", 7) != 0
+        || line[7] < '1' || line[7] > '9' || strcmp(line + 8, line[8] == '\r' ? "\r\n" : "\n") != 0)
+        e = vli_fail(why, ERR_FILEERROR, "bad NRRD magic line");
+    int rest = 0;                                    /* the line goes on from the last fgets */
+    while (e == ERR_OK && fgets(line, sizeof line, f)) {
+        size_t n = strcspn(line, "\r\n");
+        int cont = rest;
+        size_t len = strlen(line);                   /* 0 when the line holds a NUL first */
+        rest = len > 0 && line[len - 1] != '\n';
+        if (n == 0 && !cont)
+            break;                                   /* end of the header */
+        if (cont || line[0] == '#' || strstr(line, ":=") || !strchr(line, ':'))
+            continue;
+        size_t name = (size_t)(strchr(line, ':') - line);
+        if (name == 9 && strncasecmp(line, "dimension", 9) == 0)
+            break;
+        for (size_t i = 0; i < sizeof per_axis / sizeof per_axis[0]; i++)
+            if (strlen(per_axis[i]) == name && strncasecmp(line, per_axis[i], name) == 0)
+                e = vli_fail(why, ERR_FILEERROR, "NRRD field \"%s\" before \"dimension\"", per_axis[i]);
+    }
+    rewind(f);
+    return e;
+}
+
 vlenum vli_nrrd_read(vli_file *src, vld_dataset **out, int *k, char why[VLI_WHY])
 {
+    vlenum pre = header_precheck(src->f, why);
+    if (pre != ERR_OK)
+        return pre;
     /* teem reads spacings with the C library: in the C locale, whatever
      * the program set */
     nrrd_read r = {src, out, k, why};

@@ -48,8 +48,8 @@
 #define VLP_FFD_ITERS 40
 
 /* every cell in every bin, at most, still counts in an int */
-_Static_assert((double)VLP_FFD_MAXCELLS * VLP_FFD_MAXCELLS * VLP_FFD_MAXCELLS *
-                       VLP_FFD_MAXCELLS * VLP_FFD_MAXCELLS * VLP_FFD_MAXCELLS < 2147483647.0,
+_Static_assert((long long)VLP_FFD_MAXCELLS * VLP_FFD_MAXCELLS * VLP_FFD_MAXCELLS *
+                       VLP_FFD_MAXCELLS * VLP_FFD_MAXCELLS * VLP_FFD_MAXCELLS < 2147483647LL,
                "bin lists must be indexable by int");
 
 struct vlp_ffd_grid {

@@ -168,48 +168,77 @@ static void object_region(vls_object *o)
     }
 }
 
-/* World box of a subtree's own content, before the parent's matrix: the
- * object's region through `outer` x its own transforms (and child box). */
-static int prepare_object(vls_object *o, const vl_mat4 *outer)
+/* The map of [0,1]^3 onto the box bounding o's children, from the
+ * children's boxes in o's frame (as local_object leaves them). */
+static void child_box(const vls_object *o, vl_mat4 *box)
 {
-    vl_mat4 t;
-    vl_mat_mul(&t, outer, &o->xform);
-    object_region(o);
-    if (o->n_children) {
-        /* API.md semantics 1: a parent's M is its transforms times the map of
-         * [0,1]^3 onto the box bounding its children (in the parent's frame) */
-        double lo[3] = {0}, hi[3] = {0};
-        vl_mat4 id;
-        vl_mat_identity(&id);
-        for (int i = 0; i < o->n_children; i++) {
-            vls_object *c = o->children[i];
-            if (!prepare_object(c, &id))
-                return 0;
-            for (int a = 0; a < 3; a++) {
-                lo[a] = i == 0 ? c->lo[a] : fmin(lo[a], c->lo[a]);
-                hi[a] = i == 0 ? c->hi[a] : fmax(hi[a], c->hi[a]);
-            }
+    double lo[3] = {0}, hi[3] = {0}, ext[3];
+    for (int i = 0; i < o->n_children; i++) {
+        const vls_object *c = o->children[i];
+        for (int a = 0; a < 3; a++) {
+            lo[a] = i == 0 ? c->lo[a] : fmin(lo[a], c->lo[a]);
+            hi[a] = i == 0 ? c->hi[a] : fmax(hi[a], c->hi[a]);
         }
-        vl_mat4 box, s, tr;
-        double ext[3];
-        for (int a = 0; a < 3; a++)
-            ext[a] = hi[a] - lo[a] > 0 ? hi[a] - lo[a] : 1;
-        vl_mat_scale(&s, ext[0], ext[1], ext[2]);
-        vl_mat_translate(&tr, lo[0], lo[1], lo[2]);
-        vl_mat_mul(&box, &tr, &s);
+    }
+    vl_mat4 s, tr;
+    for (int a = 0; a < 3; a++)
+        ext[a] = hi[a] - lo[a] > 0 ? hi[a] - lo[a] : 1;
+    vl_mat_scale(&s, ext[0], ext[1], ext[2]);
+    vl_mat_translate(&tr, lo[0], lo[1], lo[2]);
+    vl_mat_mul(box, &tr, &s);
+}
+
+/* The matrix of o when its ancestors' transforms are `outer` (API.md
+ * semantics 1: a parent's M is its transforms times the map of [0,1]^3
+ * onto the box bounding its children in its own frame); the children's
+ * boxes must be those in o's frame. */
+static void object_matrix(vls_object *o, const vl_mat4 *outer)
+{
+    vl_mat4 t, box;
+    vl_mat_mul(&t, outer, &o->xform);
+    if (o->n_children) {
+        child_box(o, &box);
         vl_mat_mul(&o->m, &t, &box);
+    } else {
+        o->m = t;
+    }
+}
+
+/* Bottom-up pass: each object's matrix and box in its parent's frame
+ * (o->m, o->lo, o->hi), children first; a parent's box needs only its
+ * children's.  With place_object each object is visited twice, whatever
+ * the nesting: preparing each subtree once for its box and again for its
+ * placement, as an earlier version did, cost 2^depth (a chain of 32
+ * nested objects never finished). */
+static void local_object(vls_object *o)
+{
+    vl_mat4 id;
+    vl_mat_identity(&id);
+    object_region(o);
+    for (int i = 0; i < o->n_children; i++)
+        local_object(o->children[i]);
+    object_matrix(o, &id);
+    vl_mat_box(o->lo, o->hi, &o->m, o->dlo, o->dhi);
+}
+
+/* Top-down pass, after local_object: `outer` is the product of the
+ * ancestors' transforms; o gets its world matrix, inverse and world box,
+ * then its children theirs (their boxes are still the local ones when o's
+ * matrix is made).  0 when a matrix is singular. */
+static int place_object(vls_object *o, const vl_mat4 *outer)
+{
+    object_matrix(o, outer);
+    if (!vl_mat_invert(&o->inv, &o->m))
+        return 0;
+    vl_mat_box(o->lo, o->hi, &o->m, o->dlo, o->dhi);
+    if (o->n_children) {
         /* the children, placed in the world through the parent's transforms */
         vl_mat4 to_world;
         vl_mat_mul(&to_world, outer, &o->xform);
         for (int i = 0; i < o->n_children; i++)
-            if (!prepare_object(o->children[i], &to_world))
+            if (!place_object(o->children[i], &to_world))
                 return 0;
-    } else {
-        o->m = t;
     }
-    if (!vl_mat_invert(&o->inv, &o->m))
-        return 0;
-    vl_mat_box(o->lo, o->hi, &o->m, o->dlo, o->dhi);
     return 1;
 }
 
@@ -217,8 +246,10 @@ int vls_prepare(vls_scene *s)
 {
     vl_mat4 id;
     vl_mat_identity(&id);
-    for (int i = 0; i < s->n_objects; i++)
-        if (!prepare_object(s->objects[i], &id))
+    for (int i = 0; i < s->n_objects; i++) {
+        local_object(s->objects[i]);
+        if (!place_object(s->objects[i], &id))
             return 0;
+    }
     return 1;
 }

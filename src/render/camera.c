@@ -13,10 +13,47 @@
  * one unit before the sphere bounding every object, so that nothing
  * between the window and the eye is lost.  Samples are placed from where
  * a ray enters each object (trace.c), so the start changes no picture.
+ *
+ * Hostile but valid cameras (API.md accepts any finite vectors, viewport
+ * and aspect): the straightforward arithmetic overflows when the window or
+ * the view vector exceeds about 1e154 (a squared length is infinite), and
+ * an infinite or zero direction is a ray that never leaves its start --
+ * the renderer would march it for ever.  So each vector is normalised
+ * plainly when that is exact enough (every ordinary camera: the image is
+ * bit for bit what the plain formulas give), else after scaling it by its
+ * largest component; a window wider than DBL_MAX is clamped to DBL_MAX
+ * (no double can tell the two apart in a direction); and a ray that still
+ * has no finite unit direction and origin is made empty (tmax 0): it sees
+ * the background.
  */
+#include <float.h>
 #include <math.h>
 
 #include "render/trace.h"
+
+static int finite3(const double v[3]) { return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]); }
+
+/* Normalise v, also when its squared length over- or underflows; 0 (v
+ * unchanged) when it has no direction: zero, or not finite. */
+static int unit3(double v[3])
+{
+    double l = vl_v3_len(v);
+    if (isfinite(l) && l > 1e-150) {
+        vl_v3_normalize(v);
+        return 1;
+    }
+    double m = fmax(fabs(v[0]), fmax(fabs(v[1]), fabs(v[2])));
+    if (!(m > 0) || !isfinite(m))
+        return 0;
+    double w[3];
+    vl_v3_scale(w, v, 1 / m);
+    vl_v3_normalize(w);
+    vl_v3_copy(v, w);
+    return 1;
+}
+
+/* Whether d is a finite unit vector. */
+static int is_unit(const double d[3]) { return finite3(d) && fabs(vl_v3_dot(d, d) - 1) < 1e-9; }
 
 void vlr_camera_init(vlr_cam *cam, const vls_scene *s, const vlr_obj *objs, int n_objs)
 {
@@ -24,16 +61,29 @@ void vlr_camera_init(vlr_cam *cam, const vls_scene *s, const vlr_obj *objs, int 
     cam->ortho = k->type == VL_ORTHOGRAPHIC;
     vl_v3_copy(cam->eye, k->vrp);
     vl_v3_sub(cam->d, k->lookat, k->vrp);
-    vl_v3_normalize(cam->d);
+    if (!finite3(cam->d))                       /* halves cannot overflow */
+        for (int a = 0; a < 3; a++)
+            cam->d[a] = 0.5 * k->lookat[a] - 0.5 * k->vrp[a];
+    int ok = unit3(cam->d);
     vl_v3_madd(cam->u, k->vuv, cam->d, -vl_v3_dot(k->vuv, cam->d));
-    vl_v3_normalize(cam->u);
+    if (!finite3(cam->u)) {                      /* a huge up vector: scaled first */
+        double up[3];
+        vl_v3_copy(up, k->vuv);
+        ok = ok && unit3(up);
+        vl_v3_madd(cam->u, up, cam->d, -vl_v3_dot(up, cam->d));
+    }
+    ok = ok && unit3(cam->u);
     vl_v3_cross(cam->r, cam->u, cam->d);
+    if (!ok)                                     /* no frame: every ray empty */
+        vl_v3_set(cam->d, NAN, NAN, NAN);
     if (cam->ortho)
         vl_v3_copy(cam->centre, k->lookat);
     else
         vl_v3_madd(cam->centre, k->vrp, cam->d, k->distance);
     cam->wh = k->viewport[1];
     cam->ww = k->viewport[1] * s->aspect;
+    if (!isfinite(cam->ww))
+        cam->ww = DBL_MAX;
     cam->w = s->w;
     cam->h = s->h;
 
@@ -49,6 +99,11 @@ void vlr_camera_init(vlr_cam *cam, const vls_scene *s, const vlr_obj *objs, int 
         cam->sc[a] = 0.5 * (lo[a] + hi[a]);
     vl_v3_sub(ext, hi, lo);
     cam->sr = 0.5 * vl_v3_len(ext);
+    if (!isfinite(cam->sr)) {
+        double m = fmax(ext[0], fmax(ext[1], ext[2]));
+        vl_v3_scale(ext, ext, 1 / m);
+        cam->sr = 0.5 * m * vl_v3_len(ext);     /* infinite only for infinite boxes */
+    }
 }
 
 void vlr_camera_ray(const vlr_cam *cam, double px, double py, vlr_ray *r)
@@ -65,5 +120,24 @@ void vlr_camera_ray(const vlr_cam *cam, double px, double py, vlr_ray *r)
         vl_v3_copy(r->o, cam->eye);
         vl_v3_sub(r->d, p, cam->eye);
         vl_v3_normalize(r->d);
+        if (!is_unit(r->d)) {
+            /* p - eye = (centre - eye) + a r - b u, each term scaled by
+             * the largest so that none overflows */
+            double c[3];
+            vl_v3_sub(c, cam->centre, cam->eye);
+            if (!finite3(c))
+                for (int i = 0; i < 3; i++)
+                    c[i] = 0.5 * cam->centre[i] - 0.5 * cam->eye[i];
+            double m = fmax(fmax(fabs(c[0]), fmax(fabs(c[1]), fabs(c[2]))), fmax(fabs(a), fabs(b)));
+            vl_v3_scale(r->d, c, 1 / m);
+            vl_v3_madd(r->d, r->d, cam->r, a / m);
+            vl_v3_madd(r->d, r->d, cam->u, -b / m);
+            unit3(r->d);
+        }
+    }
+    if (!is_unit(r->d) || !finite3(r->o)) {
+        vl_v3_set(r->d, 0, 0, 1);
+        vl_v3_copy(r->o, cam->eye);
+        r->tmax = 0;
     }
 }
