@@ -374,7 +374,9 @@ int vlp_project(vlp_sample *s, double p[3])
     for (int a = 0; a < 3; a++)
         t1 += (o->hi[a] - o->lo[a]) * (o->hi[a] - o->lo[a]);
     t1 = sqrt(t1);
-    double h = o->set.step > 0 ? o->set.step : 1;
+    double h = vls_march_step(o);
+    if (!isfinite(t1) || !isfinite(h))
+        return 0;   /* an unbounded box: no march across it ends */
     double prev[VLS_NFIELDS], x[3];
     vlp_sample t;
     prefix_at(&t, s, s->x, s->pc, need);

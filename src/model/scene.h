@@ -151,4 +151,12 @@ void vls_object_free(vls_object *o);
  * matrix is singular. */
 int vls_prepare(vls_scene *s);
 
+/* The step every march through o takes (the renderer's samples, texture
+ * maps, vlProject): its vlStepSize, widened where the diagonal of its world
+ * box (vls_prepare) would hold more than VLS_MAX_SAMPLES of them -- a step
+ * of 1e-300, an object scaled by 16^17 -- so that every march ends.
+ * Infinite for an infinite box: no samples. */
+#define VLS_MAX_SAMPLES (1 << 20)
+double vls_march_step(const vls_object *o);
+
 #endif

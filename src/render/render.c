@@ -32,8 +32,8 @@ static void setup_object(vlr_ctx *c, vlr_obj *ob, const vls_object *o, int index
     ob->index = index;
     ob->toggles = t;
     ob->type = o->set.render_type;
-    ob->step = o->set.step;
-    ob->expo = o->set.step / o->set.step_ref;
+    ob->step = vls_march_step(o);
+    ob->expo = ob->step / o->set.step_ref;   /* semantics 5 for the step taken */
     /* surfaces matter to DSR only (vlProject reads them from the object) */
     ob->n_surf = ob->type == VL_DSR ? o->n_surf : 0;
     ob->surf = o->surf;

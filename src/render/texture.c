@@ -95,7 +95,7 @@ static double texel(const tex_job *j, double u, double v)
     double speed = vl_v3_len(r.d);
     if (!(speed > 0) || !vlr_clip(o, &r, &sa, &sb, NULL, NULL))
         return 1;
-    double ds = o->set.step / speed, prev_s = sa, prev = 0;
+    double ds = vls_march_step(o) / speed, prev_s = sa, prev = 0;
     for (long k = 0;; k++) {
         double s = sa + ((double)k + 0.5) * ds;
         if (!(s < sb))

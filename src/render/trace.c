@@ -214,6 +214,13 @@ static double index_at(const path *p, const vlr_obj *ob, double t)
     return index_of(vlp_eval_world(&s, ob->o, x, VL_RFR) ? s.f[VLR_RFR] : 0);
 }
 
+/* Ray p is in the medium of index n2 (object obj's; 1: vacuum). */
+static void enter(path *p, double n2, int obj)
+{
+    p->n_cur = n2;
+    p->medium = n2 != 1 ? obj : -1;
+}
+
 /* Bend ray p into index n2 across a surface of normal nrm (any
  * orientation, any length) crossed between depths ta (the old side) and
  * tb (the new side): refracted, it starts again at tb; mirrored by total
@@ -226,8 +233,7 @@ static int bend(path *p, const double nrm[3], double ta, double tb, double n2, i
     vl_v3_copy(N, nrm);
     double len = vl_v3_normalize(N);
     if (!(len > 0) || !isfinite(len)) {
-        p->n_cur = n2;
-        p->medium = n2 != 1 ? obj : -1;
+        enter(p, n2, obj);
         return 0;
     }
     double c = -vl_v3_dot(N, p->r.d);
@@ -236,16 +242,23 @@ static int bend(path *p, const double nrm[3], double ta, double tb, double n2, i
         c = -c;
     }
     double eta = p->n_cur / n2, k = 1 - eta * eta * (1 - c * c);
-    if (k < 0) {
+    int mirrored = k < 0;
+    if (mirrored) {
         vl_v3_madd(nd, p->r.d, N, 2 * c);   /* total internal reflection */
         tb = ta;
     } else {
         vl_v3_scale(nd, p->r.d, eta);
         vl_v3_madd(nd, nd, N, eta * c - sqrt(k));
-        p->n_cur = n2;
-        p->medium = n2 != 1 ? obj : -1;
     }
-    vl_v3_normalize(nd);
+    double nlen = vl_v3_normalize(nd);
+    if (!(nlen > 0) || !isfinite(nlen) || !isfinite(nd[0] + nd[1] + nd[2])) {
+        /* an index that is not finite gives no direction: as without a
+         * normal, the ray enters the medium unbent */
+        enter(p, n2, obj);
+        return 0;
+    }
+    if (!mirrored)
+        enter(p, n2, obj);
     vl_v3_madd(o, p->r.o, p->r.d, tb);
     vl_v3_copy(p->r.o, o);
     vl_v3_copy(p->r.d, nd);

@@ -22,6 +22,9 @@
  *               where the command has a rule, clamped where it clips; huge
  *               but finite views and cameras render.
  *   nesting     400 objects deep: a render, quickly.
+ *   steps       a step of 1e-300 and an object scaled by 1e100: each march
+ *               takes at most 2^20 steps across the object's box, the image
+ *               the one that step gives when asked for.
  */
 #include <float.h>
 #include <limits.h>
@@ -668,6 +671,63 @@ static void test_deep_nesting(void **state)
     alarm(0);
 }
 
+/* The image of a 2 x 2 DVR render of a cube of side `side` at step
+ * `step` (a field function, so that the general evaluator marches). */
+static void half(vlvector p, void *misc)
+{
+    (void)misc;
+    vlSet(VL_O, p[0] < .5 ? .9 : 0);
+}
+
+static char *cube_image(const char *name, double side, double step, size_t *n)
+{
+    const char *path = vlt_path(name);
+    vlInit();
+    vlScene();
+    vlcamera c = {{0, 0, -3 * side}, {0, 0, 0}, {0, 1, 0}, 1, {.8, .8}, VL_ORTHOGRAPHIC};
+    c.viewport[0] = c.viewport[1] = side;
+    vlCamera(&c);
+    vlImage((vlstring)path, 1, 2, 2);
+    vlAmbient(1, 1, 1, 1);
+    vlStepSize(step, 1);
+    vlObject();
+    vlScale(side, side, side);
+    vlTranslate(-side / 2, -side / 2, -side / 2);
+    vlFunction(VL_O, half, NULL);
+    vlSet(VL_R | VL_KA, 1);
+    vlEnd();
+    vlEnd();
+    expect_error("a render at an absurd step", ERR_OK);
+    vlEnd();
+    char *b = vlt_read_file(path, n);
+    assert_non_null(b);
+    return b;
+}
+
+/* Steps far below the object's size: the march is capped at 2^20 steps
+ * along the box's diagonal, which is the step the image then equals. */
+static void test_steps(void **state)
+{
+    (void)state;
+    static const double sides[] = {1, 1e100};
+    for (size_t i = 0; i < sizeof sides / sizeof sides[0]; i++) {
+        double side = sides[i], capped = sqrt(3.) * side / (1 << 20);
+        size_t na, nb;
+        CASE("a step of 1e-300");
+        char *a = cube_image("tiny-step.ppm", side, 1e-300, &na);
+        char *b = cube_image("capped-step.ppm", side, capped, &nb);
+        assert_int_equal(na, nb);
+        assert_memory_equal(a, b, na);
+        int lit = 0;   /* the 2 x 2 RGB pixels end the file: the cube is seen */
+        for (size_t k = na - 12; na >= 12 && k < na; k++)
+            lit += a[k] != 0;
+        assert_true(lit > 0);
+        free(a);
+        free(b);
+    }
+    alarm(0);
+}
+
 int main(void)
 {
     setenv("VL_THREADS", "2", 1);
@@ -676,7 +736,7 @@ int main(void)
         cmocka_unit_test(test_callback_values), cmocka_unit_test(test_opacity_clamped),
         cmocka_unit_test(test_files),           cmocka_unit_test(test_sizes),
         cmocka_unit_test(test_null),            cmocka_unit_test(test_numbers),
-        cmocka_unit_test(test_deep_nesting),
+        cmocka_unit_test(test_deep_nesting),    cmocka_unit_test(test_steps),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
