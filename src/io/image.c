@@ -215,7 +215,11 @@ static const char *stb_format(FILE *f)
  *     end.  No format stb reads packs more than about 2730 bytes of pixels
  *     into one byte of file (deflate about 1032:1, GIF's LZW 2730:1), so
  *     an image of more than 4096 times the file's size (plus 1 MiB) is
- *     refused (VLI_STB_RATIO; docs/reference/limits.md). */
+ *     refused (VLI_STB_RATIO; docs/reference/limits.md).
+ * stb is handed the file in memory, not the FILE: reading through its
+ * callbacks it rewinds only within its first 128 bytes, so after a format
+ * probe that read further it parses bytes that are not the file's, and
+ * the checks above (which walk the file) would not see what stb sees. */
 #define VLI_STB_RATIO 4096.0
 
 /* Walk a JPEG from its start as stb's parser can: segments with a length
@@ -281,7 +285,7 @@ static int png_chunks_ok(FILE *f, uintmax_t size)
 
 /* ERR_OK when f (a file stb is to read, `size` bytes) passes the checks
  * above; f is left at its start. */
-static vlenum stb_precheck(FILE *f, uintmax_t size, char why[VLI_WHY])
+static vlenum stb_precheck(FILE *f, const stbi_uc *bytes, uintmax_t size, char why[VLI_WHY])
 {
     unsigned char b[8] = {0};
     size_t n = fread(b, 1, sizeof b, f);
@@ -300,8 +304,7 @@ static vlenum stb_precheck(FILE *f, uintmax_t size, char why[VLI_WHY])
             return vli_fail(why, ERR_FILEERROR, "bad PNG: a chunk runs past the end of the file");
     }
     int w, h, c;
-    if (stbi_info_from_file(f, &w, &h, &c)) {
-        rewind(f);
+    if (stbi_info_from_memory(bytes, (int)size, &w, &h, &c)) {
         if ((double)w * h * c > VLI_STB_RATIO * (double)size + (1 << 20))
             return vli_fail(why, ERR_FILEERROR, "%d x %d pixels of %d channels cannot be in %ju bytes", w,
                             h, c, size);
@@ -313,13 +316,27 @@ static vlenum stb_precheck(FILE *f, uintmax_t size, char why[VLI_WHY])
 vlenum vli_stb_read(vli_file *src, vld_dataset **out, int *k, char why[VLI_WHY])
 {
     FILE *f = src->f;
-    vlenum pre = stb_precheck(f, src->size, why);
-    if (pre != ERR_OK)
+    if (src->size > INT_MAX)   /* stb counts a file's bytes in an int */
+        return vli_fail(why, ERR_FILEERROR, "an image file of %ju bytes is more than stb reads", src->size);
+    int len = (int)src->size;
+    stbi_uc *bytes = vl_malloc(len > 0 ? (size_t)len : 1);
+    if (!bytes)
+        return vli_fail(why, ERR_INSUFFICIENTMEMORY, "no memory for a file of %d bytes", len);
+    if (fread(bytes, 1, (size_t)len, f) != (size_t)len) {
+        vl_free(bytes);
+        return vli_fail(why, ERR_FILEERROR, "cannot read the file");
+    }
+    rewind(f);
+    vlenum pre = stb_precheck(f, bytes, src->size, why);
+    if (pre != ERR_OK) {
+        vl_free(bytes);
         return pre;
+    }
     const char *name = stb_format(f);
-    int w, h, c, wide = stbi_is_16_bit_from_file(f);
-    void *px = wide ? (void *)stbi_load_from_file_16(f, &w, &h, &c, 0)
-                    : (void *)stbi_load_from_file(f, &w, &h, &c, 0);
+    int w, h, c, wide = stbi_is_16_bit_from_memory(bytes, len);
+    void *px = wide ? (void *)stbi_load_16_from_memory(bytes, len, &w, &h, &c, 0)
+                    : (void *)stbi_load_from_memory(bytes, len, &w, &h, &c, 0);
+    vl_free(bytes);
     if (!px) {
         const char *r = stbi_failure_reason();
         if (r && strcmp(r, "outofmem") == 0)

@@ -132,6 +132,18 @@ static const uint8_t bug4b[] = {0xff, 0xd8, 0xff, 0xfe, 0x00, 0x04, 'h', 'i', 0x
                                 0x00, 0x13, 0x00, 0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0x11,
                                 0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0xff, 0xd9};
 
+/* 11. 187 fill bytes, then a JPEG whose Huffman table adds up to 237 codes
+ *     in the file: stb, reading through its FILE callbacks, rewinds after
+ *     its format probes only within its first 128 bytes, so it parsed other
+ *     bytes than the file's and built a table of more than 256 codes
+ *     (UBSan: index 257 of size[257]).  stb now reads the file from memory
+ *     (src/io/image.c), seeing what jpeg_tables_ok walks. */
+static const uint8_t bug11[206] = {
+    [0 ... 186] = 0xff,   /* a GNU range: the fill bytes before SOI */
+    0xd8, 0xff, 0xc4, 0x01, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x26, 0x00, 0x00,
+    0x00, 0x42, 0x5d, 0x28,
+};
+
 static const fz_case cases[] = {
     {"bug 1: vlLoad id + c overflows for the last ids", 1, bug1, sizeof bug1},
     {"bug 2: nested objects cost 2^depth in vls_prepare", 1, bug2, sizeof bug2},
@@ -146,6 +158,7 @@ static const fz_case cases[] = {
     {"bug 8: an aspect of DBL_MAX: a ray without a direction, for ever", 1, bug8, sizeof bug8},
     {"bug 9: a refracted ray with a NaN direction, marched for ever", 1, bug9, sizeof bug9},
     {"bug 10: vlLoad's message on the last ids overflows", 1, bug10, sizeof bug10},
+    {"bug 11: stb parsed other bytes than the file's after its probes", 0, bug11, sizeof bug11},
 };
 
 /* ---- each case in a child process, under a watchdog ----------------------
