@@ -27,8 +27,11 @@ if(VLIB_WERROR)
   list(APPEND VLIB_WARNINGS -Werror)
 endif()
 if(VLIB_ASAN)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # float-cast-overflow: gcc leaves it out of "undefined" (clang, in the fuzz
+  # build, has it): a NaN or huge value cast to int is a bug here too
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 if(VLIB_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)

@@ -244,7 +244,11 @@ int vlp_ffd_prepare(vls_ffd *d)
         double ext = g->hi[e] - g->lo[e];
         /* an axis the deformation flattens gets one bin */
         g->nb[e] = ext > 2 * g->tol ? n : 1;
-        g->bin[e] = ext / g->nb[e];
+        /* ext is 0 when the axis is flat at a coordinate so large that the
+         * tolerance is lost in rounding (1e150 + tol == 1e150): a bin of 0
+         * would make every bin index 0/0 (fuzz finding 12); with its one
+         * bin any positive size serves */
+        g->bin[e] = ext > 0 ? ext / g->nb[e] : 1;
     }
 
     /* bins: count the cells of each, then list them in cell order */
