@@ -7,8 +7,6 @@
 
 #include "api/api.h"
 
-static int finite_v(const double v[3]) { return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]); }
-
 VL_API void vlCamera(vlcamera *camera)
 {
     VLA_ENTER(vlCamera);
@@ -19,7 +17,7 @@ VL_API void vlCamera(vlcamera *camera)
         VLA_FAIL(vlCamera, ERR_BADPARAMS, "NULL camera");
     const vlcamera *c = camera;
     double d[3], x[3];
-    if (!finite_v(c->vrp) || !finite_v(c->lookat) || !finite_v(c->vuv))
+    if (!vl_v3_finite(c->vrp) || !vl_v3_finite(c->lookat) || !vl_v3_finite(c->vuv))
         VLA_FAIL(vlCamera, ERR_BADPARAMS, "vectors must be finite");
     vl_v3_sub(d, c->lookat, c->vrp);
     if (vl_v3_len(d) == 0)
@@ -143,7 +141,7 @@ VL_API void vlVoxelize(vlvoxelize *voxelize)
         VLA_FAIL(vlVoxelize, ERR_BADPARAMS, "unknown voxel type %d", v->type);
     if (v->endian != VL_BIG && v->endian != VL_LITTLE)
         VLA_FAIL(vlVoxelize, ERR_BADPARAMS, "unknown byte order %d", v->endian);
-    if (!finite_v(v->v1) || !finite_v(v->v2))
+    if (!vl_v3_finite(v->v1) || !vl_v3_finite(v->v2))
         VLA_FAIL(vlVoxelize, ERR_BADPARAMS, "box corners must be finite");
     /* [min, max] is the clamp range and, for integer types, what the full
      * range of the type stands for: it must not be empty */

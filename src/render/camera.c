@@ -31,8 +31,6 @@
 
 #include "render/trace.h"
 
-static int finite3(const double v[3]) { return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]); }
-
 /* Normalise v, also when its squared length over- or underflows; 0 (v
  * unchanged) when it has no direction: zero, or not finite. */
 static int unit3(double v[3])
@@ -53,7 +51,7 @@ static int unit3(double v[3])
 }
 
 /* Whether d is a finite unit vector. */
-static int is_unit(const double d[3]) { return finite3(d) && fabs(vl_v3_dot(d, d) - 1) < 1e-9; }
+static int is_unit(const double d[3]) { return vl_v3_finite(d) && fabs(vl_v3_dot(d, d) - 1) < 1e-9; }
 
 void vlr_camera_init(vlr_cam *cam, const vls_scene *s, const vlr_obj *objs, int n_objs)
 {
@@ -61,12 +59,12 @@ void vlr_camera_init(vlr_cam *cam, const vls_scene *s, const vlr_obj *objs, int 
     cam->ortho = k->type == VL_ORTHOGRAPHIC;
     vl_v3_copy(cam->eye, k->vrp);
     vl_v3_sub(cam->d, k->lookat, k->vrp);
-    if (!finite3(cam->d))                       /* halves cannot overflow */
+    if (!vl_v3_finite(cam->d))                       /* halves cannot overflow */
         for (int a = 0; a < 3; a++)
             cam->d[a] = 0.5 * k->lookat[a] - 0.5 * k->vrp[a];
     int ok = unit3(cam->d);
     vl_v3_madd(cam->u, k->vuv, cam->d, -vl_v3_dot(k->vuv, cam->d));
-    if (!finite3(cam->u)) {                      /* a huge up vector: scaled first */
+    if (!vl_v3_finite(cam->u)) {                      /* a huge up vector: scaled first */
         double up[3];
         vl_v3_copy(up, k->vuv);
         ok = ok && unit3(up);
@@ -125,7 +123,7 @@ void vlr_camera_ray(const vlr_cam *cam, double px, double py, vlr_ray *r)
              * the largest so that none overflows */
             double c[3];
             vl_v3_sub(c, cam->centre, cam->eye);
-            if (!finite3(c))
+            if (!vl_v3_finite(c))
                 for (int i = 0; i < 3; i++)
                     c[i] = 0.5 * cam->centre[i] - 0.5 * cam->eye[i];
             double m = fmax(fmax(fabs(c[0]), fmax(fabs(c[1]), fabs(c[2]))), fmax(fabs(a), fabs(b)));
@@ -135,7 +133,7 @@ void vlr_camera_ray(const vlr_cam *cam, double px, double py, vlr_ray *r)
             unit3(r->d);
         }
     }
-    if (!is_unit(r->d) || !finite3(r->o)) {
+    if (!is_unit(r->d) || !vl_v3_finite(r->o)) {
         vl_v3_set(r->d, 0, 0, 1);
         vl_v3_copy(r->o, cam->eye);
         r->tmax = 0;

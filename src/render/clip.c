@@ -52,16 +52,13 @@ static int slab(const double o[3], const double d[3], const double lo[3], const 
     return 1;
 }
 
-/* Whether v is finite. */
-static int finite3(const double v[3]) { return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]); }
-
 int vlr_clip(const vls_object *o, const vlr_ray *r, double *t0, double *t1, int *fin, int *fout)
 {
     /* A ray without a finite direction (NaN from a bend through NaN
      * fields, a camera past the range of doubles) or origin is a miss:
      * the slab test would keep all of [0, tmax) for it, and a march along
      * it would never leave the object (fuzz bug 8). */
-    if (!finite3(r->d) || !finite3(r->o) || (r->d[0] == 0 && r->d[1] == 0 && r->d[2] == 0))
+    if (!vl_v3_finite(r->d) || !vl_v3_finite(r->o) || (r->d[0] == 0 && r->d[1] == 0 && r->d[2] == 0))
         return 0;
     double a = 0, b = r->tmax, oo[3], od[3];
     if (!slab(r->o, r->d, o->lo, o->hi, &a, &b, NULL, NULL))

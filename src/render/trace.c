@@ -251,7 +251,7 @@ static int bend(path *p, const double nrm[3], double ta, double tb, double n2, i
         vl_v3_madd(nd, nd, N, eta * c - sqrt(k));
     }
     double nlen = vl_v3_normalize(nd);
-    if (!(nlen > 0) || !isfinite(nlen) || !isfinite(nd[0] + nd[1] + nd[2])) {
+    if (!(nlen > 0) || !isfinite(nlen) || !vl_v3_finite(nd)) {
         /* an index that is not finite gives no direction: as without a
          * normal, the ray enters the medium unbent */
         enter(p, n2, obj);

@@ -38,6 +38,8 @@ static inline void vl_v3_scale(double r[3], const double a[3], double s) { r[0] 
 static inline void vl_v3_madd(double r[3], const double a[3], const double b[3], double s) { r[0] = a[0] + b[0] * s; r[1] = a[1] + b[1] * s; r[2] = a[2] + b[2] * s; }
 void vl_v3_cross(double r[3], const double a[3], const double b[3]);
 double vl_v3_len(const double a[3]);
+/* Whether every component of a is finite. */
+int vl_v3_finite(const double a[3]);
 /* normalise a in place; returns its former length (0: left as it was) */
 double vl_v3_normalize(double a[3]);
 
