@@ -82,9 +82,7 @@ static void end_scene(void)
          * process of a vlParallel run goes through the same jobs (their
          * work is shared job by job).  The first failure is reported; a
          * lost slave (ERR_PVM) loses nothing, so it is reported only when
-         * nothing failed. */
-        vlenum pvm = ERR_OK;
-        char pvm_why[VLI_WHY] = "";
+         * nothing failed (vlt_worse). */
         for (int i = 0; i <= s->n_vox; i++) {
             char one[VLI_WHY] = "";
             vlenum e = ERR_OK;
@@ -92,17 +90,12 @@ static void end_scene(void)
                 e = vlp_voxelize(s, &s->vox[i], one);
             else if (render)
                 e = vlr_render(s, one);
-            if (e == ERR_PVM && pvm == ERR_OK) {
-                pvm = e;
-                snprintf(pvm_why, sizeof pvm_why, "%s", one);
-            } else if (e != ERR_OK && e != ERR_PVM && err == ERR_OK) {
+            if (vlt_worse(e, err)) {
                 err = e;
                 snprintf(why, sizeof why, "%s", one);
             }
         }
-        if (err == ERR_OK && pvm != ERR_OK)
-            vla_fail(VLA_vlEnd, pvm, "%s", pvm_why);
-        else if (err == ERR_OK)
+        if (err == ERR_OK)
             vla_ok();
         else
             vla_fail(VLA_vlEnd, err, "%s", why);

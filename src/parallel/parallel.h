@@ -53,6 +53,15 @@ vlenum vlt_spawn(const char *machine, const char *file, int argc, char **argv, i
  * error; or, in the parent, ERR_PVM when a slave failed (its units were
  * computed again locally, so out is still complete). */
 vlenum vlt_share(const vlt_work *w, char why[VLI_WHY]);
+/* Whether outcome e of a job becomes the outcome of the jobs so far,
+ * `so_far` (a scene's outputs, each made whatever became of the ones
+ * before): the first failure is kept, and ERR_PVM (a slave lost, the
+ * output complete) only while nothing has failed. */
+static inline int vlt_worse(vlenum e, vlenum so_far)
+{
+    return e != ERR_OK && (so_far == ERR_OK || (so_far == ERR_PVM && e != ERR_PVM));
+}
+
 /* The next `jobs` jobs, which this process cannot run: shared with no
  * items, so that every process still counts the same jobs. */
 void vlt_skip(int jobs);

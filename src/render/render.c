@@ -251,7 +251,7 @@ vlenum vlr_render(const vls_scene *s, char why[VLI_WHY])
      * them, whatever became of the image, so that the jobs stay in step */
     char twhy[VLI_WHY] = "";
     vlenum te = vlr_textures(&c, twhy);
-    if ((e == ERR_OK || e == ERR_PVM) && te != ERR_OK && (te != ERR_PVM || e == ERR_OK)) {
+    if (vlt_worse(te, e)) {
         e = te;
         snprintf(why, VLI_WHY, "%s", twhy);
     }

@@ -156,14 +156,8 @@ static vlenum tex_rows(void *ctx, int first, int count, char why[VLI_WHY])
     return e;
 }
 
-/* What the maps have come to so far. */
-typedef struct tex_state {
-    vlenum err;                   /* the first failure */
-    vlenum pvm;                   /* ERR_PVM: a slave was lost on the way */
-} tex_state;
-
-/* One map of object o. */
-static void one_map(const vlr_ctx *c, const vls_object *o, const vls_rtex *rt, tex_state *st,
+/* One map of object o; *err is what the maps have come to so far. */
+static void one_map(const vlr_ctx *c, const vls_object *o, const vls_rtex *rt, vlenum *err,
                     char why[VLI_WHY])
 {
     int bits = rt->bpp == VL_16BIT ? 16 : 8;
@@ -187,21 +181,18 @@ static void one_map(const vlr_ctx *c, const vls_object *o, const vls_rtex *rt, t
         }
     }
     vl_free(tj.px);
-    if (e == ERR_PVM && st->err == ERR_OK && st->pvm == ERR_OK) {
-        st->pvm = e;
-        snprintf(why, VLI_WHY, "%s", msg);
-    } else if (e != ERR_OK && e != ERR_PVM && st->err == ERR_OK) {
-        st->err = e;
+    if (vlt_worse(e, *err)) {
+        *err = e;
         snprintf(why, VLI_WHY, "%s", msg);
     }
 }
 
-static void object_textures(const vlr_ctx *c, const vls_object *o, tex_state *st, char why[VLI_WHY])
+static void object_textures(const vlr_ctx *c, const vls_object *o, vlenum *err, char why[VLI_WHY])
 {
     for (int i = 0; i < o->n_rtex; i++)
-        one_map(c, o, &o->rtex[i], st, why);
+        one_map(c, o, &o->rtex[i], err, why);
     for (int i = 0; i < o->n_children; i++)
-        object_textures(c, o->children[i], st, why);
+        object_textures(c, o->children[i], err, why);
 }
 
 static int object_maps(const vls_object *o)
@@ -222,8 +213,8 @@ int vlr_texture_count(const vls_scene *s)
 
 vlenum vlr_textures(const vlr_ctx *c, char why[VLI_WHY])
 {
-    tex_state st = {ERR_OK, ERR_OK};
+    vlenum err = ERR_OK;
     for (int i = 0; i < c->s->n_objects; i++)
-        object_textures(c, c->s->objects[i], &st, why);
-    return st.err != ERR_OK ? st.err : st.pvm;
+        object_textures(c, c->s->objects[i], &err, why);
+    return err;
 }
