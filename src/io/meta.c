@@ -66,7 +66,7 @@ static const char *const other_keys[] = {
     "Comment", "ObjectSubType", "TransformType", "Name", "ID", "ParentID", "Color",
     "Position", "Offset", "Origin", "Orientation", "Rotation", "TransformMatrix",
     "CenterOfRotation", "AnatomicalOrientation", "HeaderSizePerSlice", "Modality",
-    "SequenceID", "ElementMin", "ElementMax", "ElementSize",
+    "SequenceID", "ElementMin", "ElementMax",
 };
 
 static int key_of(const char *name, size_t len)

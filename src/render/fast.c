@@ -620,8 +620,8 @@ static inline unsigned lanes(long k, long end)
 
 /* Sample k of the ray for voxels of type T, evaluated exactly and
  * composited; 1 when the ray is then opaque.  The march: block by block,
- * each run of samples in a block that is not transparent through the
- * scan (when there is one) or sample by sample. */
+ * sample by sample through each block that is not transparent, skipping
+ * the samples whose cell is clear. */
 #define DVR_MARCH(name, T, recon, nn)                                                   \
     static inline int name##_one(fdvr *p, const T *d, long k)                           \
     {                                                                                   \
@@ -665,12 +665,11 @@ static inline unsigned lanes(long k, long end)
                 continue;                                                               \
             }                                                                           \
             long end = walk_end(&w, fr, k);                                             \
-            if (leap) {                                                                 \
-            } else if (f->clear) {                                                      \
+            if (!leap && f->clear) {                                                    \
                 for (; k < end; k++)                                                    \
                     if (!cell_clear(fa, fr, k) && name##_one(p, d, k))                  \
                         return;                                                         \
-            } else {                                                                    \
+            } else if (!leap) {                                                         \
                 for (; k < end; k++)                                                    \
                     if (name##_one(p, d, k))                                            \
                         return;                                                         \
