@@ -490,9 +490,12 @@ static int level_tables(vlp_fast *f, size_t nb)
 vlp_fast *vlp_fast_build(const vls_object *o)
 {
     const char *off = getenv("VL_NOFAST");
-    /* VL_NOFAST (tests): "simd" leaves the fast path without its scans
-     * (render/fast.c), any other value but "0" turns it off */
-    if ((off && *off && strcmp(off, "0") != 0 && strcmp(off, "simd") != 0) || o->parent ||
+    /* VL_NOFAST (tests): "simd" leaves the fast path without its scans,
+     * "map" without its view map (render/fast.c), any other value but "0"
+     * turns it off */
+    if ((off && *off && strcmp(off, "0") != 0 && strcmp(off, "simd") != 0 &&
+         strcmp(off, "map") != 0) ||
+        o->parent ||
         o->n_stf || o->n_ffd)
         return NULL;
     for (int a = 0; a < 3; a++)

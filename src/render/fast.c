@@ -35,7 +35,11 @@
  *      once in float; only those that may be the pick (not below the
  *      greatest value so far, nor below another of the eight, by more
  *      than the float error) are evaluated in double.
- * VL_NOFAST=simd leaves the scan out (tests compare the two).
+ *   0. The view (orthographic views): a map of where the rays meet blocks
+ *      that are not transparent (vlr_fast_view) starts each ray at the
+ *      first it can meet and ends it past the last.
+ * VL_NOFAST=simd leaves the scan out, VL_NOFAST=map the view map (tests
+ * compare them).
  * (Tried and dropped, as they did not pay here: the same scan for DVR
  * (the cell bits serve better), and the gradient from six float
  * interpolations at once.)
@@ -144,8 +148,135 @@ void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
     ob->fast = fa;
 }
 
+/* The step xd between samples, in voxel coordinates, of a ray along d. */
+static void ray_step(const vlr_obj *ob, const double d[3], double xd[3])
+{
+    for (int a = 0; a < 3; a++) {
+        const double *w = ob->fast->w2v[a];
+        xd[a] = ob->step * (w[0] * d[0] + w[1] * d[1] + w[2] * d[2]);
+    }
+}
+
+/* The box a block's samples lie in, with a voxel to spare for rounding:
+ * block_at puts in block b the points of [8b, 8b + 8) per axis, and the
+ * edge blocks take what the clamping brings (up to half a voxel out). */
+static void block_box(const vlp_fast *f, const int b[3], double lo[3], double hi[3])
+{
+    for (int a = 0; a < 3; a++) {
+        lo[a] = b[a] > 0 ? (double)b[a] * VLP_FAST_BLOCK - 1 : -2;
+        hi[a] = b[a] + 1 < f->bdim[a] ? (double)(b[a] + 1) * VLP_FAST_BLOCK + 1 : f->dim[a] + 1.0;
+    }
+}
+
+/* The (u, v) rectangle the box lo .. hi projects to: r = u0, u1, v0, v1. */
+static void footprint(const vlr_vmap *vm, const double lo[3], const double hi[3], double r[4])
+{
+    double sa0 = vm->ra * lo[vm->m], sa1 = vm->ra * hi[vm->m];
+    double sb0 = vm->rb * lo[vm->m], sb1 = vm->rb * hi[vm->m];
+    r[0] = lo[vm->a] - (sa0 > sa1 ? sa0 : sa1);
+    r[1] = hi[vm->a] - (sa0 > sa1 ? sa1 : sa0);
+    r[2] = lo[vm->b] - (sb0 > sb1 ? sb0 : sb1);
+    r[3] = hi[vm->b] - (sb0 > sb1 ? sb1 : sb0);
+}
+
+/* Mark the cells of (u, v) rectangle r as reaching x[m] in lo .. hi. */
+static void fill(vlr_vmap *vm, const double r[4], double lo, double hi)
+{
+    int u0 = (int)fmax(floor((r[0] - vm->u0) / vm->h), 0);
+    int u1 = (int)fmin(floor((r[1] - vm->u0) / vm->h), vm->gu - 1);
+    int v0 = (int)fmax(floor((r[2] - vm->v0) / vm->h), 0);
+    int v1 = (int)fmin(floor((r[3] - vm->v0) / vm->h), vm->gv - 1);
+    float l = (float)lo, h = (float)hi;
+    for (int v = v0; v <= v1; v++) {
+        float *cl = vm->lo + (size_t)v * (size_t)vm->gu, *ch = vm->hi + (size_t)v * (size_t)vm->gu;
+        for (int u = u0; u <= u1; u++) {
+            cl[u] = l < cl[u] ? l : cl[u];
+            ch[u] = h > ch[u] ? h : ch[u];
+        }
+    }
+}
+
+static void vmap_free(vlr_vmap *vm)
+{
+    if (vm) {
+        vl_free(vm->lo);
+        vl_free(vm->hi);
+        vl_free(vm);
+    }
+}
+
+/* An orthographic view's rays are parallel: which blocks a ray meets
+ * depends on where it crosses a plane only.  The map is made once per
+ * render by projecting each block that is not transparent onto that
+ * plane (a few hundred thousand cell updates for a 128^3 volume); a ray
+ * then starts at the first block it can meet instead of walking every
+ * block from the object's face, and a ray that meets none stops at once.
+ * The box coordinates are whole numbers (blocks, with a voxel to spare),
+ * so the floats of the map hold them exactly. */
+void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
+{
+    vlr_fast *fa = ob->fast;
+    const char *off = getenv("VL_NOFAST");
+    if (!fa || !c->cam.ortho || (off && !strcmp(off, "map")))
+        return;
+    const vlp_fast *f = fa->pf;
+    size_t nb = (size_t)f->bdim[0] * (size_t)f->bdim[1] * (size_t)f->bdim[2], clear = 0;
+    for (size_t n = 0; n < nb; n++)
+        clear += !(f->bmax[n] > 0);
+    if (clear < nb / 4)
+        return;   /* too little to skip to pay for the map (MIP of a noisy scan) */
+    vlr_vmap *vm = vl_calloc(1, sizeof *vm);
+    if (!vm)
+        return;
+    ray_step(ob, c->cam.d, vm->xd);
+    int m = 0;
+    for (int a = 1; a < 3; a++)
+        m = fabs(vm->xd[a]) > fabs(vm->xd[m]) ? a : m;
+    vm->m = m;
+    vm->a = (m + 1) % 3;
+    vm->b = (m + 2) % 3;
+    vm->ra = vm->xd[vm->a] / vm->xd[m];
+    vm->rb = vm->xd[vm->b] / vm->xd[m];
+    double lo[3], hi[3], r[4];
+    for (int a = 0; a < 3; a++)
+        lo[a] = -2, hi[a] = f->dim[a] + 1.0;
+    footprint(vm, lo, hi, r);
+    vm->u0 = r[0];
+    vm->v0 = r[2];
+    vm->h = 2;
+    /* cells of two voxels, or larger for a volume so wide the map would pass 4M */
+    while ((r[1] - r[0]) / vm->h * ((r[3] - r[2]) / vm->h) > (double)(1 << 22))
+        vm->h *= 2;
+    vm->gu = (int)((r[1] - r[0]) / vm->h) + 1;
+    vm->gv = (int)((r[3] - r[2]) / vm->h) + 1;
+    size_t cells = (size_t)vm->gu * (size_t)vm->gv;
+    if (!isfinite(vm->ra) || !isfinite(vm->rb) || !(vm->xd[m] != 0) ||
+        !(vm->lo = vl_malloc(cells * sizeof *vm->lo)) ||
+        !(vm->hi = vl_malloc(cells * sizeof *vm->hi))) {
+        vmap_free(vm);
+        return;
+    }
+    for (size_t i = 0; i < cells; i++) {
+        vm->lo[i] = INFINITY;
+        vm->hi[i] = -INFINITY;
+    }
+    int b[3];
+    size_t n = 0;
+    for (b[2] = 0; b[2] < f->bdim[2]; b[2]++)
+        for (b[1] = 0; b[1] < f->bdim[1]; b[1]++)
+            for (b[0] = 0; b[0] < f->bdim[0]; b[0]++, n++)
+                if (f->bmax[n] > 0) {
+                    block_box(f, b, lo, hi);
+                    footprint(vm, lo, hi, r);
+                    fill(vm, r, lo[m], hi[m]);
+                }
+    fa->vmap = vm;
+}
+
 void vlr_fast_free(vlr_obj *ob)
 {
+    if (ob->fast)
+        vmap_free(ob->fast->vmap);
     vl_free(ob->fast);
     ob->fast = NULL;
 }
@@ -167,13 +298,39 @@ static int fray_init(fray *fr, const vlr_obj *ob, const vlr_ray *r, double t0, d
     if (!n)
         return 0;
     vl_v3_madd(p, r->o, r->d, t0 + 0.5 * s);
+    ray_step(ob, r->d, fr->xd);
     for (int a = 0; a < 3; a++) {
         const double *w = ob->fast->w2v[a];
         fr->xs[a] = w[0] * p[0] + w[1] * p[1] + w[2] * p[2] + w[3];
-        fr->xd[a] = s * (w[0] * r->d[0] + w[1] * r->d[1] + w[2] * r->d[2]);
         fr->inv[a] = 1 / fr->xd[a];
     }
     return 1;
+}
+
+/* Leave out of ray fr the samples the view map says lie in transparent
+ * blocks: the first left in *k, fr->n past the last; 0 when none is. */
+static int fray_narrow(const vlr_fast *fa, fray *fr, long *k)
+{
+    const vlr_vmap *vm = fa->vmap;
+    *k = 0;
+    if (!vm || memcmp(vm->xd, fr->xd, sizeof vm->xd) != 0)
+        return 1;   /* not a ray of the view */
+    double xm = fr->xs[vm->m], xd = fr->xd[vm->m];
+    double cu = floor((fr->xs[vm->a] - vm->ra * xm - vm->u0) / vm->h);
+    double cv = floor((fr->xs[vm->b] - vm->rb * xm - vm->v0) / vm->h);
+    if (!(cu >= 0 && cu < vm->gu && cv >= 0 && cv < vm->gv))
+        return !(cu == cu && cv == cv);   /* off the grid: past every block; NaN: keep all */
+    size_t c = (size_t)cv * (size_t)vm->gu + (size_t)cu;
+    double ka = (vm->lo[c] - xm) / xd, kb = (vm->hi[c] - xm) / xd;
+    if (!(vm->lo[c] <= vm->hi[c]))
+        return 0;
+    /* a sample or two to spare for the rounding of xs + k xd */
+    double first = (ka < kb ? ka : kb) - 1, end = (ka < kb ? kb : ka) + 2;
+    if (!(end > 0 && first < (double)fr->n))
+        return 0;
+    *k = first > 0 ? (long)first : 0;
+    fr->n = end < (double)fr->n ? (long)end : fr->n;
+    return *k < fr->n;
 }
 
 /* Coordinate x clamped to the voxels of axis a. */
@@ -649,14 +806,13 @@ static inline unsigned lanes(long k, long end)
         p->acc += kk;                                                                   \
         return p->acc >= VLR_OPAQUE;                                                    \
     }                                                                                   \
-    static void name(fdvr *p, const T *d)                                               \
+    static void name(fdvr *p, const T *d, long k)                                       \
     {                                                                                   \
         const vlr_fast *fa = p->ob->fast;                                               \
         const vlp_fast *f = fa->pf;                                                     \
         const fray *fr = p->fr;                                                         \
         fwalk w;                                                                        \
-        long k = 0;                                                                     \
-        walk_init(&w, fa, fr, 0);                                                       \
+        walk_init(&w, fa, fr, k);                                                       \
         while (k < fr->n) {                                                             \
             int leap = f->leap[block_index(f, w.b)];                                    \
             if (leap > 1) {                                                             \
@@ -690,14 +846,15 @@ void vlr_fast_dvr(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double 
 {
     const vlp_fast *f = ob->fast->pf;
     fray fr;
-    if (!fray_init(&fr, ob, r, t0, t1))
+    long k;
+    if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(ob->fast, &fr, &k))
         return;
     fdvr p = {.c = c, .ob = ob, .r = r, .fr = &fr, .t0 = t0, .shadow = shadow, .rgb = rgb,
               .acc = *a};
     if (f->u8)
-        (f->nn ? dvr_u8_nn : dvr_u8)(&p, f->u8);
+        (f->nn ? dvr_u8_nn : dvr_u8)(&p, f->u8, k);
     else
-        (f->nn ? dvr_f32_nn : dvr_f32)(&p, f->f32);
+        (f->nn ? dvr_f32_nn : dvr_f32)(&p, f->f32, k);
     *a = p.acc;
 }
 
@@ -733,7 +890,7 @@ typedef struct fmip {
             m->ktop = k;                                                                \
         }                                                                               \
     }                                                                                   \
-    static void name(const vlr_fast *fa, const fray *fr, const T *d, fmip *m)           \
+    static void name(const vlr_fast *fa, const fray *fr, const T *d, long k, fmip *m)   \
     {                                                                                   \
         const vlp_fast *f = fa->pf;                                                     \
         vlr_scan sc;                                                                    \
@@ -741,8 +898,7 @@ typedef struct fmip {
         if (simd)                                                                       \
             scan_ray(fa, fr, &sc);                                                      \
         fwalk w;                                                                        \
-        long k = 0;                                                                     \
-        walk_init(&w, fa, fr, 0);                                                       \
+        walk_init(&w, fa, fr, k);                                                       \
         while (k < fr->n) {                                                             \
             size_t bi = block_index(f, w.b);                                            \
             int leap = f->leap[bi];                                                     \
@@ -792,12 +948,13 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
     fray fr;
     fmip m = {0, 0, fa->vstart, -1};
     double fv[VLS_NFIELDS];
-    if (!fray_init(&fr, ob, r, t0, t1))
+    long k;
+    if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(fa, &fr, &k))
         return 0;
     if (f->u8)
-        (f->nn ? mip_u8_nn : mip_u8)(fa, &fr, f->u8, &m);
+        (f->nn ? mip_u8_nn : mip_u8)(fa, &fr, f->u8, k, &m);
     else
-        (f->nn ? mip_f32_nn : mip_f32)(fa, &fr, f->f32, &m);
+        (f->nn ? mip_f32_nn : mip_f32)(fa, &fr, f->f32, k, &m);
     if (m.ktop < 0)
         return 0;
     for (int i = 1; i <= 4; i++)

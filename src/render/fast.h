@@ -44,8 +44,25 @@ typedef struct vlr_scan {
     float va, vb;                 /* v = va + vb * stored */
 } vlr_scan;
 
+/* Where rays parallel to an orthographic view may find visible samples
+ * (fast.c, vlr_fast_view).  A line along the view's sample step xd is
+ * known by where it crosses the plane x[m] = 0 of voxel space (m: the
+ * axis xd leans along most), u = x[a] - ra x[m], v = x[b] - rb x[m],
+ * whatever point x of it is taken.  A grid over (u, v) keeps per cell
+ * the range of x[m] within which the lines through the cell meet a block
+ * that is not transparent (lo > hi: none).  Samples outside it lie in
+ * transparent blocks and are skipped, as the walk would skip them. */
+typedef struct vlr_vmap {
+    double xd[3];                 /* the sample step it serves (fray_init's, bit for bit) */
+    int m, a, b;
+    double ra, rb;
+    double u0, v0, h;             /* the grid's first corner, its cells' side (voxels) */
+    int gu, gv;
+    float *lo, *hi;               /* gu x gv, u fastest */
+} vlr_vmap;
+
 /* An object's fast path: its program's fast form, and what the view adds
- * to it (vlr_fast_setup). */
+ * to it (vlr_fast_setup, vlr_fast_view). */
 typedef struct vlr_fast {
     const vlp_fast *pf;
     double w2v[3][4];             /* world point -> voxel coordinates (voxel i at i) */
@@ -61,6 +78,7 @@ typedef struct vlr_fast {
     double delta;                 /* bound on a float value's error (v units) */
     double vstart;                /* MIP: below this value the opacity is <= 0 */
     vlr_scan scan;                /* the scan's object part (the ray part per ray) */
+    vlr_vmap *vmap;               /* NULL: no orthographic view, or no memory for it */
 } vlr_fast;
 
 /* Of the `valid` MIP samples k .. k + valid - 1 (the rest of the eight

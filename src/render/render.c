@@ -100,8 +100,11 @@ int vlr_ctx_init(vlr_ctx *c, const vls_scene *s)
     }
     c->ray_depth = !reflect ? 0 : s->ray_depth < VLR_MAX_DEPTH ? s->ray_depth : VLR_MAX_DEPTH;
     c->levels = c->ray_depth + 2;
-    if (s->has_camera && s->w > 0 && s->h > 0)
+    if (s->has_camera && s->w > 0 && s->h > 0) {
         vlr_camera_init(&c->cam, s, c->objs, c->n_objs);
+        for (int i = 0; i < c->n_objs; i++)
+            vlr_fast_view(c, &c->objs[i]);
+    }
     return 1;
 }
 

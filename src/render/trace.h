@@ -137,6 +137,9 @@ float vlr_transmit(vlr_worker *w, const vlr_ray *r);
  * otherwise, and when memory runs out (the general loop gives the same
  * image).  vlr_fast_free releases it. */
 void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob);
+/* What c's camera adds to ob->fast (its camera made; nothing when it has
+ * none, or memory runs out: the image is the same). */
+void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob);
 void vlr_fast_free(vlr_obj *ob);
 /* DVR: composite the samples of ray r in [t0, t1] through fast object ob
  * onto rgb, *a (shadow: absorb into *a only), as trace.c's loop would. */

@@ -4,7 +4,8 @@
  * three times: as it is (fast path with its AVX2 scans where the
  * processor has them), with VL_NOFAST=simd (the fast path's scalar
  * loops) and with VL_NOFAST=1 (the general evaluator), and the images
- * must agree within 1/255 in every channel of every pixel.  The scenes
+ * must agree within 1/255 in every channel of every pixel; without the
+ * view map (VL_NOFAST=map) the image must be the same bytes.  The scenes
  * cover DVR with and without normals, lit and unlit, point and
  * directional lights, vlFlipNormal, MIP with non-decreasing and other
  * transfer functions, ramps and lookup tables, nearest and trilinear
@@ -249,10 +250,11 @@ static int max_diff(const unsigned char *a, const unsigned char *b)
 
 static void check(const scene *sc)
 {
-    int f_fast, f_scalar, f_general;
+    int f_fast, f_scalar, f_general, f_nomap;
     unsigned char *fast = render(sc, NULL, "2", &f_fast);
     unsigned char *scalar = render(sc, "simd", "2", &f_scalar);
     unsigned char *general = render(sc, "1", "2", &f_general);
+    unsigned char *nomap = render(sc, "map", "2", &f_nomap);
     int d1 = max_diff(fast, general), d2 = max_diff(scalar, general);
     int seen[256] = {0}, distinct = 0;
     for (int i = 0; i < W * H * 3; i++)
@@ -265,6 +267,10 @@ static void check(const scene *sc)
     assert_true(d1 <= 1);
     assert_true(d2 <= 1);
     assert_true(distinct >= 12);   /* a picture, not a blank */
+    /* the view map skips only samples the walk would skip: the same bytes */
+    assert_true(f_nomap);
+    assert_memory_equal(fast, nomap, W * H * 3);
+    free(nomap);
     free(fast);
     free(scalar);
     free(general);
