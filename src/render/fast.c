@@ -41,8 +41,11 @@
  * VL_NOFAST=simd leaves the scan out, VL_NOFAST=map the view map (tests
  * compare them).
  * (Tried and dropped, as they did not pay here: the same scan for DVR
- * (the cell bits serve better), and the gradient from six float
- * interpolations at once.)
+ * (the cell bits serve better); the gradient from six float
+ * interpolations at once; macro cells of 4 (a longer walk); a byte per
+ * cell giving how far all cells around are clear, to leap over clear
+ * runs within a block (3% fewer instructions, slower: the table is 8
+ * times the bits' size).)
  *
  * Which objects: DVR objects without refraction, without reflection (no
  * VL_REFLECTOBJECTS, or a specular coefficient that is never > 0) and
@@ -228,7 +231,8 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     vlr_vmap *vm = vl_calloc(1, sizeof *vm);
     if (!vm)
         return;
-    ray_step(ob, c->cam.d, vm->xd);
+    vl_v3_copy(vm->d, c->cam.d);
+    ray_step(ob, vm->d, vm->xd);
     int m = 0;
     for (int a = 1; a < 3; a++)
         m = fabs(vm->xd[a]) > fabs(vm->xd[m]) ? a : m;
@@ -247,6 +251,7 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     /* cells of two voxels, or larger for a volume so wide the map would pass 4M */
     while ((r[1] - r[0]) / vm->h * ((r[3] - r[2]) / vm->h) > (double)(1 << 22))
         vm->h *= 2;
+    vm->inv_h = 1 / vm->h;
     vm->gu = (int)((r[1] - r[0]) / vm->h) + 1;
     vm->gv = (int)((r[3] - r[2]) / vm->h) + 1;
     size_t cells = (size_t)vm->gu * (size_t)vm->gv;
@@ -307,23 +312,55 @@ static int fray_init(fray *fr, const vlr_obj *ob, const vlr_ray *r, double t0, d
     return 1;
 }
 
+/* Whether a and b are the same vector (a zero's sign aside: it changes
+ * no step nor ratio the map uses). */
+static inline int same3(const double a[3], const double b[3])
+{
+    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+}
+
+/* The map cell of the view's line through voxel point x: its index, -1
+ * when the line meets no block that is not transparent, -2 when x is
+ * not finite (no answer).  h is a power of 2: its inverse is exact. */
+static ptrdiff_t vmap_cell(const vlr_vmap *vm, const double x[3])
+{
+    double xm = x[vm->m];
+    double u = (x[vm->a] - vm->ra * xm - vm->u0) * vm->inv_h;
+    double v = (x[vm->b] - vm->rb * xm - vm->v0) * vm->inv_h;
+    if (!(u == u && v == v))
+        return -2;
+    if (!(u >= 0 && u < vm->gu && v >= 0 && v < vm->gv))
+        return -1;   /* off the grid: past every block */
+    size_t c = (size_t)v * (size_t)vm->gu + (size_t)u;   /* >= 0: the casts floor */
+    return vm->lo[c] <= vm->hi[c] ? (ptrdiff_t)c : -1;
+}
+
+int vlr_fast_misses(const vlr_obj *ob, const vlr_ray *r)
+{
+    const vlr_vmap *vm = ob->fast ? ob->fast->vmap : NULL;
+    double x[3];
+    if (!vm || !same3(vm->d, r->d))
+        return 0;
+    for (int a = 0; a < 3; a++) {
+        const double *w = ob->fast->w2v[a];
+        x[a] = w[0] * r->o[0] + w[1] * r->o[1] + w[2] * r->o[2] + w[3];
+    }
+    return vmap_cell(vm, x) == -1;
+}
+
 /* Leave out of ray fr the samples the view map says lie in transparent
  * blocks: the first left in *k, fr->n past the last; 0 when none is. */
 static int fray_narrow(const vlr_fast *fa, fray *fr, long *k)
 {
     const vlr_vmap *vm = fa->vmap;
     *k = 0;
-    if (!vm || memcmp(vm->xd, fr->xd, sizeof vm->xd) != 0)
+    if (!vm || !same3(vm->xd, fr->xd))
         return 1;   /* not a ray of the view */
-    double xm = fr->xs[vm->m], xd = fr->xd[vm->m];
-    double cu = floor((fr->xs[vm->a] - vm->ra * xm - vm->u0) / vm->h);
-    double cv = floor((fr->xs[vm->b] - vm->rb * xm - vm->v0) / vm->h);
-    if (!(cu >= 0 && cu < vm->gu && cv >= 0 && cv < vm->gv))
-        return !(cu == cu && cv == cv);   /* off the grid: past every block; NaN: keep all */
-    size_t c = (size_t)cv * (size_t)vm->gu + (size_t)cu;
-    double ka = (vm->lo[c] - xm) / xd, kb = (vm->hi[c] - xm) / xd;
-    if (!(vm->lo[c] <= vm->hi[c]))
-        return 0;
+    ptrdiff_t c = vmap_cell(vm, fr->xs);
+    if (c < 0)
+        return c == -2;
+    double xm = fr->xs[vm->m], inv = fr->inv[vm->m];
+    double ka = (vm->lo[c] - xm) * inv, kb = (vm->hi[c] - xm) * inv;
     /* a sample or two to spare for the rounding of xs + k xd */
     double first = (ka < kb ? ka : kb) - 1, end = (ka < kb ? kb : ka) + 2;
     if (!(end > 0 && first < (double)fr->n))

@@ -53,10 +53,11 @@ typedef struct vlr_scan {
  * that is not transparent (lo > hi: none).  Samples outside it lie in
  * transparent blocks and are skipped, as the walk would skip them. */
 typedef struct vlr_vmap {
+    double d[3];                  /* the view's direction, world */
     double xd[3];                 /* the sample step it serves (fray_init's, bit for bit) */
     int m, a, b;
     double ra, rb;
-    double u0, v0, h;             /* the grid's first corner, its cells' side (voxels) */
+    double u0, v0, h, inv_h;      /* the grid's first corner, its cells' side (voxels) */
     int gu, gv;
     float *lo, *hi;               /* gu x gv, u fastest */
 } vlr_vmap;

@@ -140,6 +140,10 @@ void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob);
 /* What c's camera adds to ob->fast (its camera made; nothing when it has
  * none, or memory runs out: the image is the same). */
 void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob);
+/* Whether ray r is one of the view's and its map says the ray meets
+ * nothing visible of object ob (which may take the general loop on it:
+ * beside other objects).  0 when it cannot tell. */
+int vlr_fast_misses(const vlr_obj *ob, const vlr_ray *r);
 void vlr_fast_free(vlr_obj *ob);
 /* DVR: composite the samples of ray r in [t0, t1] through fast object ob
  * onto rgb, *a (shadow: absorb into *a only), as trace.c's loop would. */
