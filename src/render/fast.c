@@ -479,44 +479,51 @@ static inline void walk_step(fwalk *w, const vlp_fast *f)
 /* ---- reconstruction ---------------------------------------------------------- */
 
 /* Where a sample reads: the cell's first corner (NN: the voxel), as
- * coordinates and as an element offset, and the trilinear weights. */
+ * coordinates and as an element offset, and the trilinear weights; and
+ * the cell it lies in, as an index of the cells' bits. */
 typedef struct fsample {
     int idx[3];
     ptrdiff_t off;
     double t[3];
+    size_t cell;
 } fsample;
 
-/* Axis a of sample k: the clamped coordinate x, the cell (NN: the
- * voxel) i and its offset; the weight of the upper corner. */
-#define AXIS(a, x, i, t)                                                                \
-    double x = clampc(fa, a, fr->xs[a] + (double)k * fr->xd[a]);                        \
-    int i;                                                                              \
-    if (nn) {                                                                           \
-        i = (int)(x + 0.5);                                                             \
-        i = i < fa->n[a] ? i : fa->n[a] - 1;                                            \
-    } else {                                                                            \
-        i = (int)x;                                                                     \
-        i = i < fa->cmax[a] ? i : fa->cmax[a];                                          \
-    }                                                                                   \
-    double t = x - i
+/* Place sample k: per axis the clamped coordinate x, the cell (NN: the
+ * voxel) and the weight of the upper corner.  Each sample is placed once,
+ * for the cell test and the reads alike. */
+static inline __attribute__((always_inline)) void place(const vlr_fast *fa, const fray *fr,
+                                                        long k, int nn, fsample *fs)
+{
+    const vlp_fast *f = fa->pf;
+    size_t cell = 0;
+    for (int a = 2; a >= 0; a--) {
+        double x = clampc(fa, a, fr->xs[a] + (double)k * fr->xd[a]);
+        int c = (int)x, i;
+        c = c < fa->cmax[a] ? c : fa->cmax[a];
+        if (nn) {
+            i = (int)(x + 0.5);
+            i = i < fa->n[a] ? i : fa->n[a] - 1;
+        } else {
+            i = c;
+        }
+        fs->idx[a] = i;
+        fs->t[a] = x - i;
+        cell = cell * (size_t)f->cdim[a] + (size_t)c;
+    }
+    fs->off = fs->idx[0] * f->st[0] + fs->idx[1] * f->st[1] + fs->idx[2] * f->st[2];
+    fs->cell = cell;
+}
 
-/* Value of sample k as stored (before va + vb), for voxels of type T:
- * filter.c's sample_linear or sample_nn at the same point. */
+/* Value of the sample placed at fs as stored (before va + vb), for voxels
+ * of type T: filter.c's sample_linear or sample_nn at the same point. */
 #define RECONSTRUCT(name, T)                                                            \
     static inline __attribute__((always_inline)) double name(                           \
-        const vlr_fast *fa, const T *d, const fray *fr, long k, int nn, fsample *fs)    \
+        const vlr_fast *fa, const T *d, const fsample *fs, int nn)                      \
     {                                                                                   \
-        const ptrdiff_t *st = fa->pf->st;                                               \
-        AXIS(0, x0, i0, tx);                                                            \
-        AXIS(1, x1, i1, ty);                                                            \
-        AXIS(2, x2, i2, tz);                                                            \
-        ptrdiff_t off = i0 * st[0] + i1 * st[1] + i2 * st[2];                           \
-        fs->idx[0] = i0, fs->idx[1] = i1, fs->idx[2] = i2;                              \
-        fs->t[0] = tx, fs->t[1] = ty, fs->t[2] = tz;                                    \
-        fs->off = off;                                                                  \
-        const T *v = d + off;                                                           \
+        const T *v = d + fs->off;                                                       \
         if (nn)                                                                         \
             return v[0];                                                                \
+        double tx = fs->t[0], ty = fs->t[1], tz = fs->t[2];                             \
         ptrdiff_t dx = fa->st[0], dy = fa->st[1], dz = fa->st[2];                       \
         double c00 = v[0] + ((double)v[dx] - v[0]) * tx;                                \
         double c10 = v[dy] + ((double)v[dx + dy] - v[dy]) * tx;                         \
@@ -529,7 +536,6 @@ typedef struct fsample {
 RECONSTRUCT(recon_u8, uint8_t)
 RECONSTRUCT(recon_f32, float)
 #undef RECONSTRUCT
-#undef AXIS
 
 /* The gradient at a sample, twice the central difference in stored value
  * per voxel (model/fast.h's gscale).  Inside the volume the differences
@@ -619,21 +625,6 @@ static inline double opacity_at(const vlp_fast *f, double v)
     return vlp_fast_node(f, f->field[0], v);
 }
 
-static float clamp01(double v) { return v > 0 ? (v < 1 ? (float)v : 1.0f) : 0.0f; }
-
-/* x^e: repeated squaring for a small whole e, else pow. */
-static inline double power(double x, double e)
-{
-    if (e == (int)e && e >= 0 && e <= 64) {
-        double r = 1, b = x;
-        for (int n = (int)e; n; n >>= 1, b *= b)
-            if (n & 1)
-                r *= b;
-        return r;
-    }
-    return pow(x, e);
-}
-
 /* What the shading of one ray keeps: the view and each directional
  * light's half vector. */
 typedef struct fshade {
@@ -685,19 +676,15 @@ static void colour_lean(const vlr_ctx *c, const vlr_obj *ob, const fshade *sh, c
         vl_v3_scale(N, N, s);
         for (int l = 0; l < c->n_lights; l++) {
             const vlr_light *lt = &c->lights[l];
-            double nl = vl_v3_dot(N, lt->l), flip = flipping && nl < 0 ? -1 : 1;
-            nl *= flip;
-            double nh = flip * vl_v3_dot(N, sh->H[l]);
-            double diff = nl > 0 ? kd * nl : 0;
-            double spec = ks != 0 ? ks * power(nh > 0 ? nh : 0, ne) : 0;
-            if (diff == 0 && spec == 0)
+            double diff, spec;
+            if (!vlr_phong(N, lt->l, sh->H[l], flipping, kd, ks, ne, &diff, &spec))
                 continue;
             for (int i = 0; i < 3; i++)
                 o[i] += lt->rgb[i] * (diff * fv[1 + i] + spec);
         }
     }
     for (int i = 0; i < 3; i++)
-        out[i] = clamp01(o[i]);
+        out[i] = vlr_clamp01(o[i]);
 }
 
 /* Colour of sample k (value v, read at fs) of ray r: its fields, its
@@ -716,7 +703,7 @@ static void colour(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, const 
     }
     if (!(ob->toggles & VL_RECEIVELIGHT)) {
         for (int i = 0; i < 3; i++)
-            out[i] = clamp01(fv[1 + i]);
+            out[i] = vlr_clamp01(fv[1 + i]);
         return;
     }
     for (int i = 0; i < 3; i++)
@@ -733,38 +720,27 @@ static void colour(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, const 
         int have_x = 0;
         for (int l = 0; l < c->n_lights; l++) {
             const vlr_light *lt = &c->lights[l];
-            double L[3], H[3], att = 1;
-            const double *Hp = H;
-            if (lt->directional) {
-                vl_v3_copy(L, lt->l);
-                Hp = sh->H[l];
-            } else {
-                if (!have_x)
-                    vl_v3_madd(x, r->o, r->d, t);
+            double L[3], H[3], att, dist, diff, spec;
+            const double *Hp = sh->H[l];   /* a directional light's, made once a ray */
+            if (!lt->directional && !have_x) {
+                vl_v3_madd(x, r->o, r->d, t);
                 have_x = 1;
-                vl_v3_sub(L, lt->pos, x);
-                double dist = vl_v3_normalize(L);
-                if (dist == 0)
-                    continue;
-                double den = lt->att[0] + lt->att[1] * dist + lt->att[2] * dist * dist;
-                att = den > 1 ? 1 / den : 1;
+            }
+            if (!vlr_light_dir(lt, x, L, &att, &dist))
+                continue;
+            if (!lt->directional) {
                 vl_v3_add(H, L, sh->V);
                 vl_v3_normalize(H);
+                Hp = H;
             }
-            double nl = vl_v3_dot(N, L);
-            double flip = (ob->toggles & VL_FLIPNORMALS) && nl < 0 ? -1 : 1;
-            nl *= flip;
-            double nh = flip * vl_v3_dot(N, Hp);
-            double diff = nl > 0 ? kd * nl : 0;
-            double spec = ks != 0 ? ks * power(nh > 0 ? nh : 0, ne) : 0;
-            if (diff == 0 && spec == 0)
+            if (!vlr_phong(N, L, Hp, ob->toggles & VL_FLIPNORMALS, kd, ks, ne, &diff, &spec))
                 continue;
             for (int i = 0; i < 3; i++)
                 o[i] += att * lt->rgb[i] * (diff * fv[1 + i] + spec);
         }
     }
     for (int i = 0; i < 3; i++)
-        out[i] = clamp01(o[i]);
+        out[i] = vlr_clamp01(o[i]);
 }
 
 /* ---- DVR ---------------------------------------------------------------------- */
@@ -792,18 +768,12 @@ static void scan_ray(const vlr_fast *fa, const fray *fr, vlr_scan *sc)
     }
 }
 
-/* Whether sample k lies in a cell whose voxels' values are all in a
- * transparent gap (model/fast.c's bits): then it is not visible.  The
- * cell is the one the reconstruction reads. */
-static inline int cell_clear(const vlr_fast *fa, const fray *fr, long k)
+/* Whether the sample placed at fs lies in a cell whose voxels' values
+ * are all in a transparent gap (model/fast.c's bits): then it is not
+ * visible. */
+static inline int cell_clear(const vlp_fast *f, const fsample *fs)
 {
-    const vlp_fast *f = fa->pf;
-    size_t n = 0;
-    for (int a = 2; a >= 0; a--) {
-        int i = (int)clampc(fa, a, fr->xs[a] + (double)k * fr->xd[a]);
-        n = n * (size_t)f->cdim[a] + (size_t)(i < fa->cmax[a] ? i : fa->cmax[a]);
-    }
-    return f->clear[n >> 3] >> (n & 7) & 1;
+    return f->clear[fs->cell >> 3] >> (fs->cell & 7) & 1;
 }
 
 /* Lanes of an 8-sample scan at k that lie before end. */
@@ -817,12 +787,11 @@ static inline unsigned lanes(long k, long end)
  * sample by sample through each block that is not transparent, skipping
  * the samples whose cell is clear. */
 #define DVR_MARCH(name, T, recon, nn)                                                   \
-    static inline int name##_one(fdvr *p, const T *d, long k)                           \
+    static inline int name##_one(fdvr *p, const T *d, long k, const fsample *fs)        \
     {                                                                                   \
         const vlr_fast *fa = p->ob->fast;                                               \
         const vlp_fast *f = fa->pf;                                                     \
-        fsample fs;                                                                     \
-        double v = f->va + f->vb * recon(fa, d, p->fr, k, nn, &fs);                     \
+        double v = f->va + f->vb * recon(fa, d, fs, nn);                                \
         double o = opacity(opacity_at(f, v));                                           \
         if (o == 0)                                                                     \
             return 0;                                                                   \
@@ -833,9 +802,9 @@ static inline unsigned lanes(long k, long end)
             if (!p->have_sh)                                                            \
                 fshade_init(p->c, p->ob, p->r, &p->sh), p->have_sh = 1;                 \
             if (fa->lean)                                                               \
-                colour_lean(p->c, p->ob, &p->sh, &fs, col);                             \
+                colour_lean(p->c, p->ob, &p->sh, fs, col);                              \
             else                                                                        \
-                colour(p->c, p->ob, p->r, &p->sh, &fs, v,                               \
+                colour(p->c, p->ob, p->r, &p->sh, fs, v,                                \
                        p->t0 + ((double)k + 0.5) * p->ob->step, col);                   \
             for (int i = 0; i < 3; i++)                                                 \
                 p->rgb[i] += kk * col[i];                                               \
@@ -858,14 +827,11 @@ static inline unsigned lanes(long k, long end)
                 continue;                                                               \
             }                                                                           \
             long end = walk_end(&w, fr, k);                                             \
-            if (!leap && f->clear) {                                                    \
-                for (; k < end; k++)                                                    \
-                    if (!cell_clear(fa, fr, k) && name##_one(p, d, k))                  \
-                        return;                                                         \
-            } else if (!leap) {                                                         \
-                for (; k < end; k++)                                                    \
-                    if (name##_one(p, d, k))                                            \
-                        return;                                                         \
+            for (; !leap && k < end; k++) {                                             \
+                fsample fs;                                                             \
+                place(fa, fr, k, nn, &fs);                                              \
+                if (!(f->clear && cell_clear(f, &fs)) && name##_one(p, d, k, &fs))      \
+                    return;                                                             \
             }                                                                           \
             k = end;                                                                    \
             walk_step(&w, f);                                                           \
@@ -914,7 +880,8 @@ typedef struct fmip {
     {                                                                                   \
         const vlp_fast *f = fa->pf;                                                     \
         fsample fs;                                                                     \
-        double v = f->va + f->vb * recon(fa, d, fr, k, nn, &fs);                        \
+        place(fa, fr, k, nn, &fs);                                                      \
+        double v = f->va + f->vb * recon(fa, d, &fs, nn);                               \
         if (mono) {                                                                     \
             if (!(v >= m->seen))                                                        \
                 return;                                                                 \
@@ -996,9 +963,7 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
         return 0;
     for (int i = 1; i <= 4; i++)
         fv[i] = vlp_fast_node(f, f->field[i], m.vtop);
-    int lit = ob->toggles & VL_RECEIVELIGHT;
-    for (int i = 0; i < 3; i++)
-        col[i] = clamp01(lit ? fv[4] * c->ia[i] * fv[1 + i] : fv[1 + i]);
+    vlr_shade_ambient(c, ob, fv, col);
     *best = m.top;
     *tbest = t0 + ((double)m.ktop + 0.5) * ob->step;
     return 1;

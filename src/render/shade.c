@@ -32,40 +32,25 @@
 
 #include "render/trace.h"
 
-static float clamp01(double v) { return v > 0 ? (v < 1 ? (float)v : 1.0f) : 0.0f; }
-
-void vlr_shade_ambient(const vlr_ctx *c, const vlr_obj *ob, const vlp_sample *s, float out[3])
+void vlr_shade_ambient(const vlr_ctx *c, const vlr_obj *ob, const double f[VLS_NFIELDS],
+                       float out[3])
 {
     int lit = ob->toggles & VL_RECEIVELIGHT;
     for (int i = 0; i < 3; i++)
-        out[i] = clamp01(lit ? s->f[4] * c->ia[i] * s->f[1 + i] : s->f[1 + i]);
+        out[i] = vlr_clamp01(lit ? f[4] * c->ia[i] * f[1 + i] : f[1 + i]);
 }
 
 /* The light terms of one light at x for unit normal N (sum into out). */
 static void light(vlr_worker *w, const vlr_obj *ob, const vlr_light *l, const vlp_sample *s,
                   const double x[3], const double N[3], const double V[3], double out[3])
 {
-    double L[3], H[3], dist = INFINITY, att = 1, nl;
+    double L[3], H[3], dist, att, diff, spec;
     double kd = s->f[5], ks = s->f[6], ne = s->f[7] > 0 ? s->f[7] : 0;
-    if (l->directional) {
-        vl_v3_copy(L, l->l);
-    } else {
-        vl_v3_sub(L, l->pos, x);
-        dist = vl_v3_normalize(L);
-        if (dist == 0)
-            return;
-        double den = l->att[0] + l->att[1] * dist + l->att[2] * dist * dist;
-        att = den > 1 ? 1 / den : 1;
-    }
-    nl = vl_v3_dot(N, L);
-    double flip = (ob->toggles & VL_FLIPNORMALS) && nl < 0 ? -1 : 1;
-    nl *= flip;
+    if (!vlr_light_dir(l, x, L, &att, &dist))
+        return;
     vl_v3_add(H, L, V);
     vl_v3_normalize(H);
-    double nh = flip * vl_v3_dot(N, H);
-    double diff = nl > 0 ? kd * nl : 0;
-    double spec = ks != 0 ? ks * pow(nh > 0 ? nh : 0, ne) : 0;
-    if (diff == 0 && spec == 0)
+    if (!vlr_phong(N, L, H, ob->toggles & VL_FLIPNORMALS, kd, ks, ne, &diff, &spec))
         return;
     double sh = 1;
     if (ob->toggles & VL_RECEIVESHADOWS) {
@@ -109,5 +94,5 @@ void vlr_shade(vlr_worker *w, const vlr_obj *ob, const vlp_sample *s, const doub
             out[i] += s->f[6] * (rgb[i] + (bg ? (1 - a) * cx->bg[i] : 0));
     }
     for (int i = 0; i < 3; i++)
-        c[i] = clamp01(out[i]);
+        c[i] = vlr_clamp01(out[i]);
 }

@@ -470,7 +470,7 @@ static void mip_pick(path *p, const vlr_stream *s)
     }
     vl_v3_madd(x, p->r.o, p->r.d, s->t);
     vlp_eval_world(&smp, s->ob->o, x, VL_R | VL_G | VL_B | VL_KA);
-    vlr_shade_ambient(p->w->c, s->ob, &smp, c);
+    vlr_shade_ambient(p->w->c, s->ob, smp.f, c);
     composite(p, c, s->pick);
 }
 

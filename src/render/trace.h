@@ -12,6 +12,8 @@
 #ifndef VLR_TRACE_H
 #define VLR_TRACE_H
 
+#include <math.h>
+
 #include "model/scene.h"
 #include "model/eval.h"
 
@@ -156,13 +158,67 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
 
 /* ---- shading (shade.c) -------------------------------------------------------- */
 
+/* The terms of API.md semantics 6 that shade.c and the fast path share. */
+
+static inline float vlr_clamp01(double v) { return v > 0 ? (v < 1 ? (float)v : 1.0f) : 0.0f; }
+
+/* x^e: repeated squaring for a small whole e (the common exponents), else pow. */
+static inline double vlr_power(double x, double e)
+{
+    if (e == (int)e && e >= 0 && e <= 64) {
+        double r = 1, b = x;
+        for (int n = (int)e; n; n >>= 1, b *= b)
+            if (n & 1)
+                r *= b;
+        return r;
+    }
+    return pow(x, e);
+}
+
+/* Unit L from x towards light l, its attenuation and distance (INFINITY
+ * for a directional light); 0 when x lies on a point light, which then
+ * lights nothing. */
+static inline int vlr_light_dir(const vlr_light *l, const double x[3], double L[3], double *att,
+                                double *dist)
+{
+    *att = 1;
+    *dist = INFINITY;
+    if (l->directional) {
+        vl_v3_copy(L, l->l);
+        return 1;
+    }
+    vl_v3_sub(L, l->pos, x);
+    *dist = vl_v3_normalize(L);
+    if (*dist == 0)
+        return 0;
+    double den = l->att[0] + l->att[1] * *dist + l->att[2] * *dist * *dist;
+    *att = den > 1 ? 1 / den : 1;
+    return 1;
+}
+
+/* One light's diffuse kd max(N.L, 0) and specular ks max(N.H, 0)^ne for
+ * unit N, L and half vector H; N turned round first when `flipping`
+ * (VL_FLIPNORMALS) and it faces away from the light.  0 when both are 0. */
+static inline int vlr_phong(const double N[3], const double L[3], const double H[3], int flipping,
+                            double kd, double ks, double ne, double *diff, double *spec)
+{
+    double nl = vl_v3_dot(N, L), flip = flipping && nl < 0 ? -1 : 1;
+    nl *= flip;
+    double nh = flip * vl_v3_dot(N, H);
+    *diff = nl > 0 ? kd * nl : 0;
+    *spec = ks != 0 ? ks * vlr_power(nh > 0 ? nh : 0, ne) : 0;
+    return *diff != 0 || *spec != 0;
+}
+
 /* Colour c of sample s of object ob at world point x seen along unit ray
  * direction d by a ray at `depth` (API.md semantics 6, shadows,
  * reflection). */
 void vlr_shade(vlr_worker *w, const vlr_obj *ob, const vlp_sample *s, const double x[3],
                const double d[3], int depth, float c[3]);
-/* The MIP colour of a sample: its ambient term (C with VL_RECEIVELIGHT off). */
-void vlr_shade_ambient(const vlr_ctx *c, const vlr_obj *ob, const vlp_sample *s, float out[3]);
+/* The MIP colour of a sample of fields f: its ambient term (C with
+ * VL_RECEIVELIGHT off). */
+void vlr_shade_ambient(const vlr_ctx *c, const vlr_obj *ob, const double f[VLS_NFIELDS],
+                       float out[3]);
 
 /* ---- render textures (texture.c) ------------------------------------------------ */
 
