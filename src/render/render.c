@@ -170,9 +170,12 @@ static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
                         acc[k] += rgb[k] + (j->alpha ? 0 : (1 - a) * c->bg[k]);
                     cover += a;
                 }
-            for (int k = 0; k < 3; k++)
-                acc[k] /= ss * ss;
-            encode(j, j->px + j->bpp * ((size_t)y * (size_t)c->cam.w + (size_t)x), acc, cover / (ss * ss));
+            if (ss > 1) {   /* the mean of the rays (a division the common ss = 1 can skip) */
+                for (int k = 0; k < 3; k++)
+                    acc[k] /= ss * ss;
+                cover /= ss * ss;
+            }
+            encode(j, j->px + j->bpp * ((size_t)y * (size_t)c->cam.w + (size_t)x), acc, cover);
         }
 }
 

@@ -16,8 +16,6 @@ void vl_v3_cross(double r[3], const double a[3], const double b[3])
 
 double vl_v3_len(const double a[3]) { return sqrt(vl_v3_dot(a, a)); }
 
-int vl_v3_finite(const double a[3]) { return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]); }
-
 double vl_v3_normalize(double a[3])
 {
     double l = vl_v3_len(a);
