@@ -45,7 +45,9 @@
  * interpolations at once; macro cells of 4 (a longer walk); a byte per
  * cell giving how far all cells around are clear, to leap over clear
  * runs within a block (3% fewer instructions, slower: the table is 8
- * times the bits' size).)
+ * times the bits' size); for MIP, starting each ray from a guess of its
+ * pick taken from the ray before, scanning again when it finds nothing
+ * above it (no fewer instructions at 90% of the last pick, more above).)
  *
  * Which objects: DVR objects without refraction, without reflection (no
  * VL_REFLECTOBJECTS, or a specular coefficient that is never > 0) and
@@ -204,8 +206,32 @@ static void vmap_free(vlr_vmap *vm)
     if (vm) {
         vl_free(vm->lo);
         vl_free(vm->hi);
+        vl_free(vm->sat);
         vl_free(vm);
     }
+}
+
+/* The summed-area table of the cells that are not empty. */
+static void vmap_sat(vlr_vmap *vm)
+{
+    size_t w = (size_t)vm->gu + 1;
+    for (int u = 0; u <= vm->gu; u++)
+        vm->sat[u] = 0;
+    for (int v = 0; v < vm->gv; v++) {
+        uint32_t *row = vm->sat + (size_t)(v + 1) * w, *below = row - w;
+        const float *lo = vm->lo + (size_t)v * (size_t)vm->gu, *hi = vm->hi + (size_t)v * (size_t)vm->gu;
+        row[0] = 0;
+        for (int u = 0; u < vm->gu; u++)
+            row[u + 1] = (lo[u] <= hi[u]) + row[u] + below[u + 1] - below[u];
+    }
+}
+
+/* How many cells of u0 .. u1 x v0 .. v1 (inclusive, on the grid) are not empty. */
+static uint32_t vmap_count(const vlr_vmap *vm, int u0, int u1, int v0, int v1)
+{
+    size_t w = (size_t)vm->gu + 1;
+    const uint32_t *top = vm->sat + (size_t)(v1 + 1) * w, *bot = vm->sat + (size_t)v0 * w;
+    return top[u1 + 1] - top[u0] - bot[u1 + 1] + bot[u0];
 }
 
 /* An orthographic view's rays are parallel: which blocks a ray meets
@@ -257,7 +283,8 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     size_t cells = (size_t)vm->gu * (size_t)vm->gv;
     if (!isfinite(vm->ra) || !isfinite(vm->rb) || !(vm->xd[m] != 0) ||
         !(vm->lo = vl_malloc(cells * sizeof *vm->lo)) ||
-        !(vm->hi = vl_malloc(cells * sizeof *vm->hi))) {
+        !(vm->hi = vl_malloc(cells * sizeof *vm->hi)) ||
+        !(vm->sat = vl_malloc(((size_t)vm->gu + 1) * ((size_t)vm->gv + 1) * sizeof *vm->sat))) {
         vmap_free(vm);
         return;
     }
@@ -275,6 +302,7 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
                     footprint(vm, lo, hi, r);
                     fill(vm, r, lo[m], hi[m]);
                 }
+    vmap_sat(vm);
     fa->vmap = vm;
 }
 
@@ -346,6 +374,52 @@ int vlr_fast_misses(const vlr_obj *ob, const vlr_ray *r)
         x[a] = w[0] * r->o[0] + w[1] * r->o[1] + w[2] * r->o[2] + w[3];
     }
     return vmap_cell(vm, x) == -1;
+}
+
+/* Whether the view map of every object the view's rays see says that
+ * none of the rays through the image rectangle x0 .. x1 x y0 .. y1 (pixel
+ * units) meets anything visible of it.  The rays' (u, v) are an affine
+ * function of the pixel position (camera.c's window point; the origin's
+ * shift along the view changes neither), so they lie within the corners'
+ * bounding box: a cell more on each side covers the rounding. */
+int vlr_fast_view_empty(const vlr_ctx *c, double x0, double y0, double x1, double y1)
+{
+    const vlr_cam *cam = &c->cam;
+    for (int j = 0; j < c->n_objs; j++) {
+        const vlr_obj *ob = &c->objs[j];
+        const vlr_vmap *vm = ob->fast ? ob->fast->vmap : NULL;
+        if (!(ob->toggles & VL_VISIBLE))
+            continue;
+        if (!vm)
+            return 0;
+        double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+        for (int k = 0; k < 4; k++) {
+            double px = k & 1 ? x1 : x0, py = k & 2 ? y1 : y0, p[3], x[3];
+            double a = (px / cam->w - 0.5) * cam->ww, b = (py / cam->h - 0.5) * cam->wh;
+            vl_v3_madd(p, cam->centre, cam->r, a);
+            vl_v3_madd(p, p, cam->u, -b);
+            for (int i = 0; i < 3; i++) {
+                const double *w = ob->fast->w2v[i];
+                x[i] = w[0] * p[0] + w[1] * p[1] + w[2] * p[2] + w[3];
+            }
+            double uv[2] = {(x[vm->a] - vm->ra * x[vm->m] - vm->u0) * vm->inv_h,
+                            (x[vm->b] - vm->rb * x[vm->m] - vm->v0) * vm->inv_h};
+            for (int i = 0; i < 2; i++) {
+                if (!isfinite(uv[i]))
+                    return 0;
+                lo[i] = uv[i] < lo[i] ? uv[i] : lo[i];
+                hi[i] = uv[i] > hi[i] ? uv[i] : hi[i];
+            }
+        }
+        double u0 = floor(lo[0]) - 1, u1 = floor(hi[0]) + 1;
+        double v0 = floor(lo[1]) - 1, v1 = floor(hi[1]) + 1;
+        if (u1 < 0 || v1 < 0 || u0 >= vm->gu || v0 >= vm->gv)
+            continue;   /* off the grid: past every block */
+        if (vmap_count(vm, u0 > 0 ? (int)u0 : 0, u1 < vm->gu - 1 ? (int)u1 : vm->gu - 1,
+                       v0 > 0 ? (int)v0 : 0, v1 < vm->gv - 1 ? (int)v1 : vm->gv - 1))
+            return 0;
+    }
+    return 1;
 }
 
 /* Leave out of ray fr the samples the view map says lie in transparent

@@ -60,6 +60,8 @@ typedef struct vlr_vmap {
     double u0, v0, h, inv_h;      /* the grid's first corner, its cells' side (voxels) */
     int gu, gv;
     float *lo, *hi;               /* gu x gv, u fastest */
+    uint32_t *sat;                /* (gu + 1) x (gv + 1): at (u, v), how many cells below
+                                     both are not empty (a summed-area table) */
 } vlr_vmap;
 
 /* An object's fast path: its program's fast form, and what the view adds

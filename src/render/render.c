@@ -152,30 +152,50 @@ static void encode(const image_job *j, unsigned char *p, const double c[3], doub
     }
 }
 
+/* Pixel (x, y): the mean of its ss x ss rays.  `empty`: the view map
+ * says every one meets nothing, so each is a miss (no colour, no
+ * coverage) without being traced; the sums are the same. */
+static void pixel(const image_job *j, vlr_worker *w, int x, int y, int empty)
+{
+    const vlr_ctx *c = j->c;
+    int ss = j->ss;
+    double acc[3] = {0, 0, 0}, cover = 0;
+    for (int sy = 0; sy < ss; sy++)
+        for (int sx = 0; sx < ss; sx++) {
+            float rgb[3] = {0, 0, 0}, a = 0;
+            if (!empty) {
+                vlr_ray r;
+                vlr_camera_ray(&c->cam, x + (sx + 0.5) / ss, y + (sy + 0.5) / ss, &r);
+                vlr_trace(w, &r, 0, -1, rgb, &a);
+            }
+            for (int k = 0; k < 3; k++)
+                acc[k] += rgb[k] + (j->alpha ? 0 : (1 - a) * c->bg[k]);
+            cover += a;
+        }
+    if (ss > 1) {   /* the mean of the rays (a division the common ss = 1 can skip) */
+        for (int k = 0; k < 3; k++)
+            acc[k] /= ss * ss;
+        cover /= ss * ss;
+    }
+    encode(j, j->px + j->bpp * ((size_t)y * (size_t)c->cam.w + (size_t)x), acc, cover);
+}
+
+/* The tile in blocks of VLR_BLOCK x VLR_BLOCK pixels, each asked first
+ * whether the view map (orthographic views of fast objects) says all its
+ * rays miss: most of an image is often empty space around the object. */
+#define VLR_BLOCK 4
+
 static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
 {
     const image_job *j = arg;
-    const vlr_ctx *c = j->c;
-    int ss = j->ss;
-    for (int y = y0; y < y1; y++)
-        for (int x = x0; x < x1; x++) {
-            double acc[3] = {0, 0, 0}, cover = 0;
-            for (int sy = 0; sy < ss; sy++)
-                for (int sx = 0; sx < ss; sx++) {
-                    vlr_ray r;
-                    float rgb[3], a;
-                    vlr_camera_ray(&c->cam, x + (sx + 0.5) / ss, y + (sy + 0.5) / ss, &r);
-                    vlr_trace(w, &r, 0, -1, rgb, &a);
-                    for (int k = 0; k < 3; k++)
-                        acc[k] += rgb[k] + (j->alpha ? 0 : (1 - a) * c->bg[k]);
-                    cover += a;
-                }
-            if (ss > 1) {   /* the mean of the rays (a division the common ss = 1 can skip) */
-                for (int k = 0; k < 3; k++)
-                    acc[k] /= ss * ss;
-                cover /= ss * ss;
-            }
-            encode(j, j->px + j->bpp * ((size_t)y * (size_t)c->cam.w + (size_t)x), acc, cover);
+    for (int by = y0; by < y1; by += VLR_BLOCK)
+        for (int bx = x0; bx < x1; bx += VLR_BLOCK) {
+            int ex = bx + VLR_BLOCK < x1 ? bx + VLR_BLOCK : x1;
+            int ey = by + VLR_BLOCK < y1 ? by + VLR_BLOCK : y1;
+            int empty = j->c->cam.ortho && vlr_fast_view_empty(j->c, bx, by, ex, ey);
+            for (int y = by; y < ey; y++)
+                for (int x = bx; x < ex; x++)
+                    pixel(j, w, x, y, empty);
         }
 }
 

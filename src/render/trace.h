@@ -146,6 +146,10 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob);
  * nothing visible of object ob (which may take the general loop on it:
  * beside other objects).  0 when it cannot tell. */
 int vlr_fast_misses(const vlr_obj *ob, const vlr_ray *r);
+/* Whether the view's rays through the image rectangle x0 .. x1 x y0 .. y1
+ * (pixel units) all meet nothing: every object they may see has a view
+ * map that says so.  0 when that cannot be told. */
+int vlr_fast_view_empty(const vlr_ctx *c, double x0, double y0, double x1, double y1);
 void vlr_fast_free(vlr_obj *ob);
 /* DVR: composite the samples of ray r in [t0, t1] through fast object ob
  * onto rgb, *a (shadow: absorb into *a only), as trace.c's loop would. */
