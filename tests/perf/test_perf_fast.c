@@ -1,7 +1,7 @@
 /*
  * test_perf_fast.c - the renderer's fast path (model/fast.c, render/fast.c)
  * gives the image the general evaluator gives.  Each scene is rendered
- * three times: as it is (fast path with its AVX2 scans where the
+ * four times: as it is (fast path with its AVX2 scans where the
  * processor has them), with VL_NOFAST=simd (the fast path's scalar
  * loops) and with VL_NOFAST=1 (the general evaluator), and the images
  * must agree within 1/255 in every channel of every pixel; without the
@@ -11,9 +11,9 @@
  * transfer functions, ramps and lookup tables, nearest and trilinear
  * filters, uint8 and float data, normalisation, a step size other than
  * the opacity's, a second channel, a vlBoundary crop, rotated, scaled,
- * mirrored and perspective views, and a ray meeting two objects.  The
- * fast path must also be the one taken (checked in the object's
- * analysis) and give the same bytes for any number of threads.
+ * mirrored and perspective views, super-sampling, and a ray meeting two
+ * objects.  The fast path must also be the one taken (checked in the
+ * object's analysis) and give the same bytes for any number of threads.
  */
 #include "api/api.h"
 #include "model/plan.h"
@@ -42,6 +42,7 @@ typedef struct scene {
     int map;                     /* 0 ramp, 1 lookup, 2 tent (MIP: not monotone) */
     double step;                 /* 0: 1 */
     int second;                  /* a second object, general, beside the first */
+    int ss;                      /* vlSuperSample (0: none) */
 } scene;
 
 /* A blob of a few spheres over an empty background, with a bright slab
@@ -177,6 +178,8 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
     assert_vlerror(ERR_OK);
     camera(sc);
     vlImage((vlstring)out, (double)W / H, W, H);
+    if (sc->ss)
+        vlSuperSample(sc->ss);
     vlBackground(0.1, 0.05, 0.15);
     vlAmbient(1, 0.9, 0.8, 0.6);
     vlDirectionalLight(0.3, -0.5, 1, 1, 1, 1, 0.9);
@@ -309,12 +312,14 @@ static void test_dvr_unlit(void **state)
     check(SCENE(.name = "dvr unlit", .unlit = 1, .xform = XF_ROTATED));
     check(SCENE(.name = "dvr no normal", .no_normals = 1, .persp = 1));
     check(SCENE(.name = "dvr beside a general object", .second = 1));
+    check(SCENE(.name = "dvr super-sampled", .ss = 3, .xform = XF_MIRRORED));
 }
 
 static void test_mip(void **state)
 {
     (void)state;
     check(SCENE(.name = "mip", .mip = 1));
+    check(SCENE(.name = "mip super-sampled", .mip = 1, .ss = 2));
     check(SCENE(.name = "mip rotated, perspective", .mip = 1, .xform = XF_ROTATED,
                 .persp = 1));
     check(SCENE(.name = "mip not monotone", .mip = 1, .map = 2, .xform = XF_MIRRORED));
