@@ -209,6 +209,36 @@ static void opacity_gaps(vlp_fast *f)
     }
 }
 
+/* Whether a monotone opacity rises wherever it is > 0 over the data's
+ * values va + vb [smin, smax]: then two samples of different values never
+ * have the same opacity > 0 (the MIP scan may drop the lower of two at
+ * once; where the opacity is flat an earlier lower one may tie, and the
+ * first of equals is the pick).  Flat pieces over a single value count
+ * as rising. */
+static int rises(const vlp_fast *f)
+{
+    const vlp_fnode *o = &f->nodes[f->field[0]];
+    if (o->kind == VLP_FN_CONST)
+        return !(o->c > 0);
+    if (o->kind == VLP_FN_VALUE)
+        return 1;
+    double a = f->va + f->vb * f->smin, b = f->va + f->vb * f->smax;
+    double lo = a < b ? a : b, hi = a < b ? b : a;
+    const vls_mapping *m = o->map;
+    size_t k = (size_t)m->k, j = (size_t)o->j;
+    int n = m->n;
+    /* the pieces: below x[0] (RAMP: v[0], LOOKUP: 0), [x[i], x[i+1]), past x[n-1] */
+    for (int i = -1; i < n; i++) {
+        double x0 = i < 0 ? -INFINITY : m->x[i], x1 = i + 1 < n ? m->x[i + 1] : INFINITY;
+        double v0 = i < 0 ? (m->type == VL_RAMP ? m->v[j] : 0) : m->v[(size_t)i * k + j];
+        double v1 = i < 0 || i + 1 == n || m->type == VL_LOOKUP ? v0 : m->v[(size_t)(i + 1) * k + j];
+        int wide = (x1 < hi ? x1 : hi) > (x0 > lo ? x0 : lo);   /* more than a value of the data */
+        if (wide && (v0 > 0 || v1 > 0) && !(v1 > v0))
+            return 0;
+    }
+    return 1;
+}
+
 /* Whether every value in [lo, hi] is transparent: the range in a gap
  * (touching an end only when that end is transparent). */
 static int in_gap(const vlp_fast *f, double lo, double hi)
@@ -559,6 +589,7 @@ vlp_fast *vlp_fast_build(const vls_object *o)
         return NULL;
     }
     opacity_gaps(f);
+    f->rises = f->mono && rises(f);
     gap_ends(f);
     if (f->n_gap >= 0 && o->set.render_type == VL_DVR) {   /* the DVR loop reads them */
         size_t cells = (size_t)f->cdim[0] * (size_t)f->cdim[1] * (size_t)f->cdim[2];

@@ -67,6 +67,8 @@ typedef struct vlp_fast {
     double gap_lo[VLP_FAST_GAPS];   /* opacity is <= 0 (the widest, when there are more) */
     double gap_hi[VLP_FAST_GAPS];
     int mono;                       /* the opacity never decreases as v grows */
+    int rises;                      /* mono, and no two of the data's values with an
+                                       opacity > 0 have the same one (model/fast.c) */
     int gap_closed[VLP_FAST_GAPS][2];   /* the gap's ends are transparent too */
     int cdim[3];                    /* cells per axis (n - 1; 1 when n = 1) */
     uint8_t *clear;                 /* bit per cell (x fastest): no sample in the cell is

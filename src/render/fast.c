@@ -17,6 +17,10 @@
  *
  * Skipping, coarse to fine; each skip is exact (a skipped sample has
  * opacity 0, or for MIP cannot be the pick):
+ *   0. The view (orthographic views): a map of where the rays meet blocks
+ *      that are not transparent (vlr_fast_view) starts each ray at the
+ *      first it can meet and ends it past the last; image blocks whose
+ *      rays meet none are background without a ray traced.
  *   1. Blocks.  The samples are walked block by block of the macro-cell
  *      grid (a 3D DDA in sample units, fwalk).  In a transparent block the
  *      ray jumps past the cube of blocks the leap table says is
@@ -34,10 +38,8 @@
  *      decreases as the value grows).  Eight samples are reconstructed at
  *      once in float; only those that may be the pick (not below the
  *      greatest value so far, nor below another of the eight, by more
- *      than the float error) are evaluated in double.
- *   0. The view (orthographic views): a map of where the rays meet blocks
- *      that are not transparent (vlr_fast_view) starts each ray at the
- *      first it can meet and ends it past the last.
+ *      than the float error; an earlier one, where the opacity has flat
+ *      pieces) are evaluated in double.
  * VL_NOFAST=simd leaves the scan out, VL_NOFAST=map the view map (tests
  * compare them).
  * (Tried and dropped, as they did not pay here: the same scan for DVR
@@ -91,6 +93,7 @@ static void scan_setup(vlr_fast *fa)
         sc->dn[a] = (int)fa->st[a];
     }
     sc->u8 = pf->u8;
+    sc->rises = pf->rises;
     sc->f32 = pf->f32;
     sc->va = (float)pf->va;
     sc->vb = (float)pf->vb;

@@ -42,6 +42,7 @@ typedef struct vlr_scan {
     const uint8_t *u8;            /* voxels: one of the two */
     const float *f32;
     float va, vb;                 /* v = va + vb * stored */
+    int rises;                    /* model/fast.h: a lower value is never a tie */
 } vlr_scan;
 
 /* Where rays parallel to an orthographic view may find visible samples
@@ -87,7 +88,9 @@ typedef struct vlr_fast {
 /* Of the `valid` MIP samples k .. k + valid - 1 (the rest of the eight
  * lie past the ray's end): bit j set when sample k + j may be the pick,
  * its value being >= min (min less delta: the greatest so far is exact)
- * and not below another of them by more than 2 delta. */
+ * and not below another of them by more than 2 delta; unless the opacity
+ * rises (sc->rises), only an earlier one counts, as an earlier sample of
+ * a lower value may have the same opacity and then be the pick. */
 unsigned vlr_scan8_min(const vlr_scan *sc, long k, int valid, float min, float delta);
 
 /* Whether this processor runs the scan (AVX2 and FMA). */

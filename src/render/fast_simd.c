@@ -77,6 +77,16 @@ __attribute__((target("avx2,fma"))) static __m256 trilinear8(const vlr_scan *sc,
     return _mm256_fmadd_ps(_mm256_sub_ps(c1, c0), t[2], c0);
 }
 
+/* x moved up s lanes (lane i gets lane i - s), -inf in the first s. */
+__attribute__((target("avx2,fma"))) static __m256 up(__m256 x, int s)
+{
+    __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), n = _mm256_set1_epi32(s);
+    __m256 moved = _mm256_permutevar8x32_ps(
+        x, _mm256_max_epi32(_mm256_sub_epi32(lane, n), _mm256_setzero_si256()));
+    return _mm256_blendv_ps(moved, _mm256_set1_ps(-INFINITY),
+                            _mm256_castsi256_ps(_mm256_cmpgt_epi32(n, lane)));
+}
+
 /* The values of samples k .. k + 7. */
 __attribute__((target("avx2,fma"))) static __m256 values(const vlr_scan *sc, long k)
 {
@@ -97,11 +107,22 @@ __attribute__((target("avx2,fma"))) unsigned vlr_scan8_min(const vlr_scan *sc, l
     __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(valid), lane);
     v = _mm256_blendv_ps(ninf, v, _mm256_castsi256_ps(live));
-    /* the greatest value of the eight: a lane below it by more than the
-     * two values' errors (2 delta) is below another sample, not the pick */
-    __m256 m = _mm256_max_ps(v, _mm256_permute2f128_ps(v, v, 1));
-    m = _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
-    m = _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+    /* a lane below another by more than the two values' errors (2 delta)
+     * has an opacity no greater; where the opacity rises, less, so it is
+     * not the pick: m the greatest of the eight.  Where it may be flat, an
+     * earlier lane of a lower value may have the same opacity and be the
+     * pick (the first of equals): m the greatest of the lanes before each
+     * (the eight moved up a lane, then running maxima over 1, 2, 4). */
+    __m256 m;
+    if (sc->rises) {
+        m = _mm256_max_ps(v, _mm256_permute2f128_ps(v, v, 1));
+        m = _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
+        m = _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+    } else {
+        m = up(v, 1);
+        for (int s = 1; s <= 4; s *= 2)
+            m = _mm256_max_ps(m, up(m, s));
+    }
     __m256 thr = _mm256_max_ps(_mm256_sub_ps(m, _mm256_set1_ps(2 * delta)), _mm256_set1_ps(min));
     return (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(v, thr, _CMP_GE_OQ));
 }

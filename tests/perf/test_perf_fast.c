@@ -39,7 +39,9 @@ typedef struct scene {
     int chan2;                   /* channel 2 of a two-channel uint8 file */
     int boundary;                /* vlBoundary crops the object */
     int normalise;
-    int map;                     /* 0 ramp, 1 lookup, 2 tent (MIP: not monotone) */
+    int map;                     /* 0 ramp, 1 lookup, 2 tent (MIP: not monotone),
+                                    3 MIP: a ramp flat at 1 above the middle (many
+                                    samples of the greatest opacity: the first wins) */
     double step;                 /* 0: 1 */
     int second;                  /* a second object, general, beside the first */
     int ss;                      /* vlSuperSample (0: none) */
@@ -108,9 +110,12 @@ static void mappings(const scene *sc)
     double lookup[] = {lo, 0.05, (lo + hi) / 2, 0.3, hi, 0.9};
     double mip[] = {a - 1, 0, lo, 0, top + 1, 1};
     double tent[] = {a - 1, 0, lo, 0, (lo + top) / 2, 1, top + 1, 0.2};
+    double flat[] = {a - 1, 0, lo, 0, (lo + top) / 2, 1, top + 1, 1};
     double colour[] = {a - 1, 0.2, top + 1, 1};
     if (sc->mip && sc->map == 2)
         vlMapping(1, VL_RAMP, 1, 4, tent);
+    else if (sc->mip && sc->map == 3)
+        vlMapping(1, VL_RAMP, 1, 4, flat);
     else if (sc->mip)
         vlMapping(1, VL_RAMP, 1, 3, mip);
     else if (sc->map == 1)
@@ -320,6 +325,9 @@ static void test_mip(void **state)
     (void)state;
     check(SCENE(.name = "mip", .mip = 1));
     check(SCENE(.name = "mip super-sampled", .mip = 1, .ss = 2));
+    check(SCENE(.name = "mip flat at the top", .mip = 1, .map = 3));
+    check(SCENE(.name = "mip flat at the top, rotated", .mip = 1, .map = 3,
+                .xform = XF_ROTATED));
     check(SCENE(.name = "mip rotated, perspective", .mip = 1, .xform = XF_ROTATED,
                 .persp = 1));
     check(SCENE(.name = "mip not monotone", .mip = 1, .map = 2, .xform = XF_MIRRORED));
