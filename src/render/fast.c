@@ -49,7 +49,10 @@
  * runs within a block (3% fewer instructions, slower: the table is 8
  * times the bits' size); for MIP, starting each ray from a guess of its
  * pick taken from the ray before, scanning again when it finds nothing
- * above it (no fewer instructions at 90% of the last pick, more above).)
+ * above it (no fewer instructions at 90% of the last pick, more above);
+ * for MIP, listing a ray's blocks and scanning them from the highest
+ * bound down (the scans halve, the walk without the level leaps costs
+ * more than they save).)
  *
  * Which objects: DVR objects without refraction, without reflection (no
  * VL_REFLECTOBJECTS, or a specular coefficient that is never > 0) and

@@ -152,6 +152,12 @@ static void encode(const image_job *j, unsigned char *p, const double c[3], doub
     }
 }
 
+/* Where pixel (x, y) is stored. */
+static unsigned char *at(const image_job *j, int x, int y)
+{
+    return j->px + j->bpp * ((size_t)y * (size_t)j->c->cam.w + (size_t)x);
+}
+
 /* Pixel (x, y): the mean of its ss x ss rays.  `empty`: the view map
  * says every one meets nothing, so each is a miss (no colour, no
  * coverage) without being traced; the sums are the same. */
@@ -177,7 +183,7 @@ static void pixel(const image_job *j, vlr_worker *w, int x, int y, int empty)
             acc[k] /= ss * ss;
         cover /= ss * ss;
     }
-    encode(j, j->px + j->bpp * ((size_t)y * (size_t)c->cam.w + (size_t)x), acc, cover);
+    encode(j, at(j, x, y), acc, cover);
 }
 
 /* The tile in blocks of VLR_BLOCK x VLR_BLOCK pixels, each asked first
@@ -192,10 +198,17 @@ static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
         for (int bx = x0; bx < x1; bx += VLR_BLOCK) {
             int ex = bx + VLR_BLOCK < x1 ? bx + VLR_BLOCK : x1;
             int ey = by + VLR_BLOCK < y1 ? by + VLR_BLOCK : y1;
-            int empty = j->c->cam.ortho && vlr_fast_view_empty(j->c, bx, by, ex, ey);
+            if (j->c->cam.ortho && vlr_fast_view_empty(j->c, bx, by, ex, ey)) {
+                /* the first pixel as a miss, its bytes for the others */
+                pixel(j, w, bx, by, 1);
+                for (int y = by; y < ey; y++)
+                    for (int x = bx + (y == by); x < ex; x++)
+                        memcpy(at(j, x, y), at(j, bx, by), j->bpp);
+                continue;
+            }
             for (int y = by; y < ey; y++)
                 for (int x = bx; x < ex; x++)
-                    pixel(j, w, x, y, empty);
+                    pixel(j, w, x, y, 0);
         }
 }
 
