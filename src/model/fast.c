@@ -264,9 +264,9 @@ static int clear_range(const vlp_fast *f, double lo, double hi)
     return in_gap(f, a < b ? a : b, a < b ? b : a);
 }
 
-/* Slab k of the cells' transparency bits.  uint8 data: top[lo] is the
- * largest hi with [lo, hi] transparent (-1: none), so a cell is a table
- * lookup. */
+/* Slab k of the cells' transparency bits and of the fine grid.  uint8
+ * data: top[lo] is the largest hi with [lo, hi] transparent (-1: none),
+ * so a cell is a table lookup. */
 static void clear_cells(vlp_fast *f, int k, const int *top)
 {
     const ptrdiff_t *st = f->st;
@@ -298,11 +298,13 @@ static void clear_cells(vlp_fast *f, int k, const int *top)
                 /* an interpolation may be NaN: such cells are tested exactly */
                 clear = !nan && clear_range(f, lo, hi);
             }
-            if (clear) {
-                size_t n = ((size_t)k * (size_t)f->cdim[1] + (size_t)j) * (size_t)f->cdim[0] +
-                           (size_t)i;
+            size_t n = ((size_t)k * (size_t)f->cdim[1] + (size_t)j) * (size_t)f->cdim[0] + (size_t)i;
+            if (clear)
                 f->clear[n >> 3] |= (uint8_t)(1u << (n & 7));
-            }
+            else
+                f->fine[((size_t)(k / VLP_FAST_FINE) * (size_t)f->fdim[1] +
+                         (size_t)(j / VLP_FAST_FINE)) * (size_t)f->fdim[0] +
+                        (size_t)(i / VLP_FAST_FINE)] = 1;
         }
 }
 
@@ -311,8 +313,9 @@ typedef struct clear_job {
     int top[256];
 } clear_job;
 
-/* Slabs 8 g .. 8 g + 7 (any thread): their bits start on a byte, so no
- * two items write the same byte. */
+/* Slabs 8 g .. 8 g + 7 (any thread): their bits start on a byte, and
+ * their fine units are their own (8 is a multiple of VLP_FAST_FINE), so
+ * no two items write the same byte. */
 static void clear_slabs(void *ctx, int g, int worker)
 {
     clear_job *job = ctx;
@@ -592,8 +595,12 @@ vlp_fast *vlp_fast_build(const vls_object *o)
     f->rises = f->mono && rises(f);
     gap_ends(f);
     if (f->n_gap >= 0 && o->set.render_type == VL_DVR) {   /* the DVR loop reads them */
-        size_t cells = (size_t)f->cdim[0] * (size_t)f->cdim[1] * (size_t)f->cdim[2];
-        if (!(f->clear = vl_calloc(cells / 8 + 1, 1))) {
+        size_t cells = (size_t)f->cdim[0] * (size_t)f->cdim[1] * (size_t)f->cdim[2], units = 1;
+        for (int a = 0; a < 3; a++) {
+            f->fdim[a] = (f->cdim[a] + VLP_FAST_FINE - 1) / VLP_FAST_FINE;
+            units *= (size_t)f->fdim[a];
+        }
+        if (!(f->clear = vl_calloc(cells / 8 + 1, 1)) || !(f->fine = vl_calloc(units, 1))) {
             vlp_fast_free(f);
             return NULL;
         }
@@ -615,6 +622,7 @@ void vlp_fast_free(vlp_fast *f)
     vl_free(f->u8);
     vl_free(f->f32);
     vl_free(f->clear);
+    vl_free(f->fine);
     vl_free(f->bmax);
     for (int l = 1; l < VLP_FAST_LEVELS; l++)
         vl_free(f->lleap[l]);

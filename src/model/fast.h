@@ -25,6 +25,7 @@
 #define VLP_FAST_BLOCK_SHIFT 3
 #define VLP_FAST_LEVELS 8           /* opacity levels of the MIP leap tables */
 #define VLP_FAST_GAPS 4             /* transparent intervals of the opacity kept */
+#define VLP_FAST_FINE 2             /* cells per side of the fine grid */
 #define VLP_FAST_PAD 4              /* bytes after the voxel copy (4-byte reads) */
 
 enum { VLP_FN_CONST, VLP_FN_VALUE, VLP_FN_MAP };
@@ -74,6 +75,10 @@ typedef struct vlp_fast {
     uint8_t *clear;                 /* bit per cell (x fastest): no sample in the cell is
                                        visible, its voxels' values all lying in a gap;
                                        NULL when n_gap is -1 */
+    int fdim[3];                    /* with clear: the fine grid's size */
+    uint8_t *fine;                  /* with clear: per VLP_FAST_FINE^3 cells (x fastest),
+                                       1 when one of them is not clear (the view map's
+                                       finer bound: render/fast.c) */
 } vlp_fast;
 
 /* Component j of mapping m at x (mapping.c's vlp_map_value, inline). */

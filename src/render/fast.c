@@ -168,14 +168,24 @@ static void ray_step(const vlr_obj *ob, const double d[3], double xd[3])
     }
 }
 
-/* The box a block's samples lie in, with a voxel to spare for rounding:
- * block_at puts in block b the points of [8b, 8b + 8) per axis, and the
- * edge blocks take what the clamping brings (up to half a voxel out). */
-static void block_box(const vlp_fast *f, const int b[3], double lo[3], double hi[3])
+/* The units a view map is made of: the fine grid's (DVR, with the cells'
+ * bits: a unit holds a visible sample only where a cell is not clear) or
+ * the blocks (one holds one only where its bound is > 0).  A unit of s
+ * cells a side holds the samples of [s u, s u + s) per axis (the cell
+ * read is the floor of the clamped coordinate, at most the last cell). */
+static const int *unit_dim(const vlp_fast *f) { return f->fine ? f->fdim : f->bdim; }
+
+static int unit_full(const vlp_fast *f, size_t n) { return f->fine ? f->fine[n] : f->bmax[n] > 0; }
+
+/* The box unit u's samples lie in, with a voxel to spare for rounding;
+ * the edge units take what the clamping brings (up to half a voxel out). */
+static void unit_box(const vlp_fast *f, const int u[3], double lo[3], double hi[3])
 {
+    const int *dim = unit_dim(f);
+    double s = f->fine ? VLP_FAST_FINE : VLP_FAST_BLOCK;
     for (int a = 0; a < 3; a++) {
-        lo[a] = b[a] > 0 ? (double)b[a] * VLP_FAST_BLOCK - 1 : -2;
-        hi[a] = b[a] + 1 < f->bdim[a] ? (double)(b[a] + 1) * VLP_FAST_BLOCK + 1 : f->dim[a] + 1.0;
+        lo[a] = u[a] > 0 ? u[a] * s - 1 : -2;
+        hi[a] = u[a] + 1 < dim[a] ? (u[a] + 1) * s + 1 : f->dim[a] + 1.0;
     }
 }
 
@@ -193,10 +203,11 @@ static void footprint(const vlr_vmap *vm, const double lo[3], const double hi[3]
 /* Mark the cells of (u, v) rectangle r as reaching x[m] in lo .. hi. */
 static void fill(vlr_vmap *vm, const double r[4], double lo, double hi)
 {
-    int u0 = (int)fmax(floor((r[0] - vm->u0) / vm->h), 0);
-    int u1 = (int)fmin(floor((r[1] - vm->u0) / vm->h), vm->gu - 1);
-    int v0 = (int)fmax(floor((r[2] - vm->v0) / vm->h), 0);
-    int v1 = (int)fmin(floor((r[3] - vm->v0) / vm->h), vm->gv - 1);
+    /* the rectangle lies within the grid's (r - u0 >= 0: the casts floor) */
+    int u0 = (int)((r[0] - vm->u0) * vm->inv_h), u1 = (int)((r[1] - vm->u0) * vm->inv_h);
+    int v0 = (int)((r[2] - vm->v0) * vm->inv_h), v1 = (int)((r[3] - vm->v0) * vm->inv_h);
+    u1 = u1 < vm->gu - 1 ? u1 : vm->gu - 1;
+    v1 = v1 < vm->gv - 1 ? v1 : vm->gv - 1;
     float l = (float)lo, h = (float)hi;
     for (int v = v0; v <= v1; v++) {
         float *cl = vm->lo + (size_t)v * (size_t)vm->gu, *ch = vm->hi + (size_t)v * (size_t)vm->gu;
@@ -255,10 +266,11 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     if (!fa || !c->cam.ortho || (off && !strcmp(off, "map")))
         return;
     const vlp_fast *f = fa->pf;
-    size_t nb = (size_t)f->bdim[0] * (size_t)f->bdim[1] * (size_t)f->bdim[2], clear = 0;
-    for (size_t n = 0; n < nb; n++)
-        clear += !(f->bmax[n] > 0);
-    if (clear < nb / 4)
+    const int *dim = unit_dim(f);
+    size_t nu = (size_t)dim[0] * (size_t)dim[1] * (size_t)dim[2], clear = 0;
+    for (size_t n = 0; n < nu; n++)
+        clear += !unit_full(f, n);
+    if (clear < nu / 4)
         return;   /* too little to skip to pay for the map (MIP of a noisy scan) */
     vlr_vmap *vm = vl_calloc(1, sizeof *vm);
     if (!vm)
@@ -298,16 +310,24 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
         vm->lo[i] = INFINITY;
         vm->hi[i] = -INFINITY;
     }
-    int b[3];
-    size_t n = 0;
-    for (b[2] = 0; b[2] < f->bdim[2]; b[2]++)
-        for (b[1] = 0; b[1] < f->bdim[1]; b[1]++)
-            for (b[0] = 0; b[0] < f->bdim[0]; b[0]++, n++)
-                if (f->bmax[n] > 0) {
-                    block_box(f, b, lo, hi);
-                    footprint(vm, lo, hi, r);
-                    fill(vm, r, lo[m], hi[m]);
-                }
+    /* each run of full units along axis a as one box: a is not m, so the
+     * run's footprint is the union of its units' */
+    int u[3], A = vm->a, B = vm->b;
+    size_t st[3] = {1, (size_t)dim[0], (size_t)dim[0] * (size_t)dim[1]};
+    for (u[m] = 0; u[m] < dim[m]; u[m]++)
+        for (u[B] = 0; u[B] < dim[B]; u[B]++)
+            for (u[A] = 0; u[A] < dim[A]; u[A]++) {
+                size_t n = u[0] * st[0] + u[1] * st[1] + u[2] * st[2];
+                if (!unit_full(f, n))
+                    continue;
+                double end[3];
+                unit_box(f, u, lo, hi);
+                for (; u[A] + 1 < dim[A] && unit_full(f, n + st[A]); n += st[A])
+                    u[A]++;
+                unit_box(f, u, end, hi);
+                footprint(vm, lo, hi, r);
+                fill(vm, r, lo[m], hi[m]);
+            }
     vmap_sat(vm);
     fa->vmap = vm;
 }
