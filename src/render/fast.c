@@ -52,7 +52,9 @@
  * above it (no fewer instructions at 90% of the last pick, more above);
  * for MIP, listing a ray's blocks and scanning them from the highest
  * bound down (the scans halve, the walk without the level leaps costs
- * more than they save).)
+ * more than they save); the gradient of inner cells by six AVX2 gathers
+ * of the corners' differences (a sixth fewer instructions, no faster:
+ * gathers are slow).)
  *
  * Which objects: DVR objects without refraction, without reflection (no
  * VL_REFLECTOBJECTS, or a specular coefficient that is never > 0) and
