@@ -663,7 +663,7 @@ static inline int inner(const vlr_fast *fa, const fsample *fs)
         const T *v = d + fs->off;                                                       \
         const ptrdiff_t *st = fa->pf->st;                                               \
         if (inner(fa, fs)) {                                                            \
-            ptrdiff_t x = st[0], y = st[1], z = st[2];                                  \
+            const ptrdiff_t x = 1, y = st[1], z = st[2];   /* st[0] is 1 */             \
             double ux = 1 - fs->t[0], tx = fs->t[0], uy = 1 - fs->t[1], ty = fs->t[1];  \
             double uz = 1 - fs->t[2], tz = fs->t[2];                                    \
             /* row of four along an axis through p: the corners' differences */        \
