@@ -27,9 +27,7 @@ size_t vld_type_size(vlenum type)
     }
 }
 
-/* The bytes of X*Y*Z*k values of type into *n; 0 when a count is not
- * positive, the type unknown or the product overflows. */
-static int store_bytes(const int dim[3], int k, vlenum type, size_t *n)
+int vld_store_bytes(const int dim[3], int k, vlenum type, size_t *n)
 {
     *n = vld_type_size(type);
     if (!*n || k < 1 || !vl_mul_size(*n, (size_t)k, n))
@@ -44,7 +42,7 @@ vlenum vld_store_wrap(vld_store **out, const int dim[3], int k, vlenum type, voi
                       size_t bytes)
 {
     size_t n;
-    if (!store_bytes(dim, k, type, &n) || n != bytes)
+    if (!vld_store_bytes(dim, k, type, &n) || n != bytes)
         return ERR_BADPARAMS;
     vld_store *s = vl_calloc(1, sizeof *s);
     if (!s)
@@ -62,7 +60,7 @@ vlenum vld_store_wrap(vld_store **out, const int dim[3], int k, vlenum type, voi
 vlenum vld_store_new(vld_store **out, const int dim[3], int k, vlenum type)
 {
     size_t n;
-    if (!store_bytes(dim, k, type, &n))
+    if (!vld_store_bytes(dim, k, type, &n))
         return ERR_BADPARAMS;
     void *data = vl_calloc(1, n);
     if (!data)

@@ -72,6 +72,10 @@ void vld_store_release(vld_store *s);
 /* Size in bytes of one value of a voxel type; 0 for an unknown type. */
 size_t vld_type_size(vlenum type);
 
+/* The bytes of X*Y*Z*k values of type into *n; 0 (*n undefined) when a
+ * count is not positive, the type unknown or the product overflows. */
+int vld_store_bytes(const int dim[3], int k, vlenum type, size_t *n);
+
 /* A new store of X*Y*Z*k zeroed values with one reference.  ERR_BADPARAMS
  * for a non-positive dimension or k, an unknown type or a size that
  * overflows size_t; ERR_INSUFFICIENTMEMORY (nothing allocated). */

@@ -23,40 +23,26 @@
 
 #define DEN_HEADER 62
 
-/* The 16-bit field at byte i of b in the file's byte order (big: 1). */
-static int16_t den16(const unsigned char *b, size_t i, int big)
-{
-    return (int16_t)(big ? b[i] << 8 | b[i + 1] : b[i + 1] << 8 | b[i]);
-}
-
-static int32_t den32(const unsigned char *b, size_t i, int big)
-{
-    uint32_t v = big ? (uint32_t)b[i] << 24 | (uint32_t)b[i + 1] << 16 | (uint32_t)b[i + 2] << 8 | b[i + 3]
-                     : (uint32_t)b[i + 3] << 24 | (uint32_t)b[i + 2] << 16 | (uint32_t)b[i + 1] << 8 | b[i];
-    return (int32_t)v;
-}
-
-/* The dimensions of the .den header b; 0 when it is not one. */
+/* The dimensions and byte order of the .den header b; 0 when it is not
+ * one.  Its fields are signed (C shorts and an int). */
 static int den_dims(const unsigned char *b, size_t n, int dim[3], vlenum *order)
 {
     if (n < DEN_HEADER)
         return 0;
-    int big;
-    if (den16(b, 0, 0) == 1)
-        big = 0;
-    else if (den16(b, 0, 1) == 1)
-        big = 1;
+    if ((int16_t)vli_get16(b, VL_LITTLE) == 1)
+        *order = VL_LITTLE;
+    else if ((int16_t)vli_get16(b, VL_BIG) == 1)
+        *order = VL_BIG;
     else
         return 0;
     long long count = 1;
     for (int a = 0; a < 3; a++) {
-        dim[a] = den16(b, 50 + 2 * (size_t)a, big);
+        dim[a] = (int16_t)vli_get16(b + 50 + 2 * a, *order);
         if (dim[a] < 1)
             return 0;
         count *= dim[a];
     }
-    *order = big ? VL_BIG : VL_LITTLE;
-    return den32(b, 58, big) == count;
+    return (int32_t)vli_get32(b + 58, *order) == count;
 }
 
 int vli_den_sniff(const unsigned char *b, size_t n)
@@ -68,10 +54,9 @@ int vli_den_sniff(const unsigned char *b, size_t n)
 
 vlenum vli_den_read(vli_file *src, vld_dataset **out, int *k, char why[VLI_WHY])
 {
-    unsigned char b[DEN_HEADER];
     int dim[3];
     vlenum order;
-    if (fread(b, 1, sizeof b, src->f) != sizeof b || !den_dims(b, sizeof b, dim, &order))
+    if (!den_dims(src->head, src->n_head, dim, &order))
         return vli_fail(why, ERR_FILEERROR, "bad .den header");
     vld_store *s;
     vli_raw r = {src->f, DEN_HEADER, {dim[0], dim[1], dim[2]}, 1, VL_UINT8, order, 1};

@@ -26,7 +26,7 @@ static int df3_depth(const unsigned char *b, size_t n, uintmax_t size, int dim[3
         return 0;
     uintmax_t count = 1;
     for (int a = 0; a < 3; a++) {
-        dim[a] = b[2 * a] << 8 | b[2 * a + 1];
+        dim[a] = (int)vli_get16(b + 2 * a, VL_BIG);
         if (dim[a] == 0)
             return 0;
         count *= (uintmax_t)dim[a];
@@ -46,9 +46,8 @@ int vli_df3_sniff(const unsigned char *b, size_t n, uintmax_t size)
 vlenum vli_df3_read(vli_file *src, vld_dataset **out, int *k, char why[VLI_WHY])
 {
     static const vlenum types[5] = {0, VL_UINT8, VL_UINT16, 0, VL_UINT32};
-    unsigned char b[DF3_HEADER];
     int dim[3], depth;
-    if (fread(b, 1, sizeof b, src->f) != sizeof b || !(depth = df3_depth(b, sizeof b, src->size, dim)))
+    if (!(depth = df3_depth(src->head, src->n_head, src->size, dim)))
         return vli_fail(why, ERR_FILEERROR, "bad .df3 header");
     vld_store *s;
     vli_raw r = {src->f, DF3_HEADER, {dim[0], dim[1], dim[2]}, 1, types[depth], VL_BIG, 1};

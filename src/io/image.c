@@ -125,7 +125,7 @@ static int pnm_row(FILE *f, int kind, long maxval, vld_store *s, size_t n, int w
             return 0;
         /* big-endian pairs to native, in place (a pair is read before it is written) */
         for (size_t i = 0; i < count; i++) {
-            unsigned v = wide ? (unsigned)row[2 * i] << 8 | row[2 * i + 1] : row[i];
+            unsigned v = wide ? vli_get16(row + 2 * i, VL_BIG) : row[i];
             if (v > (unsigned long)maxval)
                 return 0;
             if (wide)
@@ -183,17 +183,14 @@ vlenum vli_pnm_read(vli_file *src, vld_dataset **out, int *k, char why[VLI_WHY])
 /* ---- reading through stb ----------------------------------------------- */
 
 #ifdef VLIB_HAVE_STB
-/* The name of the image format f begins with, by its magic number (TGA
- * has none); f is left at its start. */
-static const char *stb_format(FILE *f)
+/* The name of the image format that the n bytes b begin with, by its
+ * magic number (TGA has none). */
+static const char *stb_format(const unsigned char *b, size_t n)
 {
     static const struct { const char *magic; size_t n; const char *name; } magics[] = {
         {"\x89PNG", 4, "PNG"}, {"\xff\xd8", 2, "JPEG"}, {"BM", 2, "BMP"}, {"GIF8", 4, "GIF"},
         {"8BPS", 4, "PSD"}, {"\x53\x80\xf6\x34", 4, "PIC"},
     };
-    unsigned char b[4] = {0};
-    size_t n = fread(b, 1, sizeof b, f);
-    rewind(f);
     for (size_t i = 0; i < sizeof magics / sizeof magics[0]; i++)
         if (n >= magics[i].n && memcmp(b, magics[i].magic, magics[i].n) == 0)
             return magics[i].name;
@@ -216,123 +213,120 @@ static const char *stb_format(FILE *f)
  *     into one byte of file (deflate about 1032:1, GIF's LZW 2730:1), so
  *     an image of more than 4096 times the file's size (plus 1 MiB) is
  *     refused (VLI_STB_RATIO; docs/reference/limits.md).
- * stb is handed the file in memory, not the FILE: reading through its
+ * stb is handed the file in memory, not the FILE (reading through its
  * callbacks it rewinds only within its first 128 bytes, so after a format
- * probe that read further it parses bytes that are not the file's, and
- * the checks above (which walk the file) would not see what stb sees. */
+ * probe that read further it parses bytes that are not the file's), and
+ * the checks walk that same memory: they see what stb sees. */
 #define VLI_STB_RATIO 4096.0
+
+/* The bytes of a file being checked: next_byte gives the byte at `at` and
+ * moves on, EOF past the end, as getc does; `at` may be moved past the
+ * end (a skip), as fseek may. */
+typedef struct stb_bytes {
+    const unsigned char *b;
+    size_t n, at;
+} stb_bytes;
+
+static int next_byte(stb_bytes *m)
+{
+    return m->at < m->n ? m->b[m->at++] : EOF;
+}
 
 /* Walk a JPEG from its start as stb's parser can: segments with a length
  * are skipped (a DHT's tables checked), entropy-coded data is scanned for
  * the next marker (FF then a byte that is not 00, a fill FF or a restart),
  * bytes between segments are skipped one by one, up to EOI.  0 when a DHT
  * table holds more than 256 codes or runs past its segment. */
-static int jpeg_tables_ok(FILE *f)
+static int jpeg_tables_ok(stb_bytes *m)
 {
     int c;
-    while ((c = getc(f)) != EOF) {
+    while ((c = next_byte(m)) != EOF) {
         if (c != 0xff)
             continue;
-        while ((c = getc(f)) == 0xff)
+        while ((c = next_byte(m)) == 0xff)
             continue;
         if (c == EOF || c == 0xd9)                  /* EOI: stb reads no further */
             break;
         if (c == 0x00 || c == 0x01 || (c >= 0xd0 && c <= 0xd8))
             continue;                               /* stuffing, TEM, RSTn, SOI: no length */
-        int hi = getc(f), lo = getc(f);
-        if (hi == EOF || lo == EOF)
+        if (m->n - m->at < 2)
             break;
-        long len = (long)(hi << 8 | lo) - 2;
+        long len = (long)vli_get16(m->b + m->at, VL_BIG) - 2;
+        m->at += 2;
         if (c != 0xc4) {
-            if (len > 0 && fseek(f, len, SEEK_CUR) != 0)
-                break;
+            if (len > 0)
+                m->at += (size_t)len;
             continue;                               /* after SOS: the scan is scanned */
         }
         while (len > 0) {
-            int q = getc(f), n = 0;
+            int q = next_byte(m), n = 0;
             for (int i = 0; i < 16; i++) {
-                int b = getc(f);
+                int b = next_byte(m);
                 n += b == EOF ? 0 : b;              /* stb reads zeros past the end */
             }
             if (n > 256 || 17 + n > len)
                 return 0;
-            if (q == EOF || fseek(f, n, SEEK_CUR) != 0)
+            if (q == EOF)
                 return 1;
+            m->at += (size_t)n;
             len -= 17 + n;
         }
     }
     return 1;
 }
 
-/* Every chunk of a PNG (f after its signature) up to IEND fits in the
- * file of `size` bytes. */
-static int png_chunks_ok(FILE *f, uintmax_t size)
+/* Every chunk of a PNG of `size` bytes b up to IEND fits in the file. */
+static int png_chunks_ok(const unsigned char *b, uintmax_t size)
 {
     uintmax_t at = 8;
-    unsigned char b[8];
     while (at + 8 <= size) {
-        if (fseek(f, (long)at, SEEK_SET) != 0 || fread(b, 1, 8, f) != 8)
-            return 0;
-        uintmax_t len = (uintmax_t)b[0] << 24 | (uintmax_t)b[1] << 16 | (uintmax_t)b[2] << 8 | b[3];
+        uintmax_t len = vli_get32(b + at, VL_BIG);
         if (len > size - at - 8 || size - at - 8 - len < 4)
             return 0;                                 /* data and CRC past the end */
-        if (memcmp(b + 4, "IEND", 4) == 0)
+        if (memcmp(b + at + 4, "IEND", 4) == 0)
             return 1;
         at += 12 + len;
     }
     return 1;                                         /* no IEND: stb refuses it */
 }
 
-/* ERR_OK when f (a file stb is to read, `size` bytes) passes the checks
- * above; f is left at its start. */
-static vlenum stb_precheck(FILE *f, const stbi_uc *bytes, uintmax_t size, char why[VLI_WHY])
+/* ERR_OK when the `size` bytes of a file stb is to read pass the checks
+ * above. */
+static vlenum stb_precheck(const stbi_uc *bytes, uintmax_t size, char why[VLI_WHY])
 {
-    unsigned char b[8] = {0};
-    size_t n = fread(b, 1, sizeof b, f);
-    rewind(f);
-    int ok = 1;
-    if (n >= 1 && b[0] == 0xff) {                     /* stb skips fill bytes before SOI */
-        ok = jpeg_tables_ok(f);
-        rewind(f);
-        if (!ok)
-            return vli_fail(why, ERR_FILEERROR, "bad JPEG Huffman table");
-    }
-    if (n == 8 && memcmp(b, "\x89PNG\r\n\x1a\n", 8) == 0) {
-        ok = png_chunks_ok(f, size);
-        rewind(f);
-        if (!ok)
-            return vli_fail(why, ERR_FILEERROR, "bad PNG: a chunk runs past the end of the file");
-    }
+    stb_bytes m = {bytes, (size_t)size, 0};
+    /* a JPEG by its first byte: stb skips fill bytes before SOI */
+    if (size >= 1 && bytes[0] == 0xff && !jpeg_tables_ok(&m))
+        return vli_fail(why, ERR_FILEERROR, "bad JPEG Huffman table");
+    if (size >= 8 && memcmp(bytes, "\x89PNG\r\n\x1a\n", 8) == 0 && !png_chunks_ok(bytes, size))
+        return vli_fail(why, ERR_FILEERROR, "bad PNG: a chunk runs past the end of the file");
     int w, h, c;
     if (stbi_info_from_memory(bytes, (int)size, &w, &h, &c)) {
         if ((double)w * h * c > VLI_STB_RATIO * (double)size + (1 << 20))
             return vli_fail(why, ERR_FILEERROR, "%d x %d pixels of %d channels cannot be in %ju bytes", w,
                             h, c, size);
     }
-    rewind(f);
     return ERR_OK;
 }
 
 vlenum vli_stb_read(vli_file *src, vld_dataset **out, int *k, char why[VLI_WHY])
 {
-    FILE *f = src->f;
     if (src->size > INT_MAX)   /* stb counts a file's bytes in an int */
         return vli_fail(why, ERR_FILEERROR, "an image file of %ju bytes is more than stb reads", src->size);
     int len = (int)src->size;
     stbi_uc *bytes = vl_malloc(len > 0 ? (size_t)len : 1);
     if (!bytes)
         return vli_fail(why, ERR_INSUFFICIENTMEMORY, "no memory for a file of %d bytes", len);
-    if (fread(bytes, 1, (size_t)len, f) != (size_t)len) {
+    if (fread(bytes, 1, (size_t)len, src->f) != (size_t)len) {
         vl_free(bytes);
         return vli_fail(why, ERR_FILEERROR, "cannot read the file");
     }
-    rewind(f);
-    vlenum pre = stb_precheck(f, bytes, src->size, why);
+    vlenum pre = stb_precheck(bytes, src->size, why);
     if (pre != ERR_OK) {
         vl_free(bytes);
         return pre;
     }
-    const char *name = stb_format(f);
+    const char *name = stb_format(bytes, (size_t)len);
     int w, h, c, wide = stbi_is_16_bit_from_memory(bytes, len);
     void *px = wide ? (void *)stbi_load_16_from_memory(bytes, len, &w, &h, &c, 0)
                     : (void *)stbi_load_from_memory(bytes, len, &w, &h, &c, 0);

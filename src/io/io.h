@@ -13,7 +13,7 @@
  * through nifticlib (nifti.c), NRRD through teem (nrrd.c), MetaImage
  * (meta.c), VolPack .den (den.c), POV-Ray .df3 (df3.c); images (image.c).
  * raw.c holds what they share: mapping or reading a payload of raw
- * voxels, and making it native.
+ * voxels, making it native, and header fields in either byte order.
  */
 #ifndef VLI_IO_H
 #define VLI_IO_H
@@ -21,8 +21,13 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <sys/types.h>
 #include "vlib.h"
 #include "data/dataset.h"
+
+#ifdef VLIB_HAVE_ZLIB
+#include <zlib.h>
+#endif
 
 #define VLI_WHY 512                     /* size of a reason buffer (a path and why) */
 #define VLI_FORMAT 48                   /* size of a format-name buffer */
@@ -90,6 +95,15 @@ vlenum vli_fail(char why[VLI_WHY], vlenum code, const char *fmt, ...)
  * means); if that locale cannot be made, in the current one. */
 vlenum vli_c_numbers(vlenum (*fn)(void *misc), void *misc);
 
+#ifdef VLIB_HAVE_ZLIB
+/* *z reads f as a gzip stream from byte `at` on, through a duplicate of
+ * f's descriptor: gzclose leaves f open, but the two share one offset, so
+ * f is to be repositioned (rewind, fseeko) before it is read again.
+ * ERR_FILEERROR for a negative `at` or no descriptor to spare;
+ * ERR_INSUFFICIENTMEMORY. */
+vlenum vli_gz_open(FILE *f, off_t at, gzFile *z);
+#endif
+
 /* The body of a file, written to f by vli_write_atomic. */
 typedef vlenum (*vli_body)(FILE *f, const void *misc, char why[VLI_WHY]);
 
@@ -111,6 +125,8 @@ typedef struct vli_file {
     const char *path;                   /* its name: detached data lie beside it */
     uintmax_t size;                     /* in bytes */
     int gzip;                           /* f is a gzip stream (NIfTI inside) */
+    const unsigned char *head;          /* its first n_head bytes (decompressed when */
+    size_t n_head;                      /* gzip), which chose the reader */
     char format[VLI_FORMAT];            /* the reader names what it read */
 } vli_file;
 
@@ -170,6 +186,10 @@ void vli_clear_nans(vld_store *s);
  * count is not positive or the product overflows. */
 vlenum vli_raw_bytes(const int dim[3], int k, vlenum type, size_t *bytes, char why[VLI_WHY]);
 
+/* A new zeroed store of X*Y*Z*k values of type, as a header gave them:
+ * ERR_FILEERROR as for vli_raw_bytes, else ERR_INSUFFICIENTMEMORY. */
+vlenum vli_raw_new(const int dim[3], int k, vlenum type, vld_store **out, char why[VLI_WHY]);
+
 /* vli_channels with each channel's own data range, and cells `cell` (NULL:
  * (1,1,1)), after vli_clear_nans. */
 vlenum vli_volume(vld_store *s, const double cell[3], vld_dataset **out, int *k);
@@ -179,6 +199,11 @@ vlenum vli_native_order(void);
 
 /* Reverse the bytes of each of count values of `size` bytes at p. */
 void vli_swap(void *p, size_t count, size_t size);
+
+/* The unsigned 16- or 32-bit field at b of a file, stored in `order`
+ * (VL_BIG or VL_LITTLE). */
+unsigned vli_get16(const unsigned char *b, vlenum order);
+uint32_t vli_get32(const unsigned char *b, vlenum order);
 
 /* The file `name` given in the header file `header`: relative names are
  * found in the header's folder.  vl_malloc'd; NULL when memory runs out. */

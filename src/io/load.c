@@ -1,7 +1,7 @@
 /*
  * load.c - vli_load: which reader a file goes to, decided by its content
  * alone (never by its name), and what the readers share (vli_channels,
- * vli_fail).
+ * vli_fail, vli_gz_open).
  *
  * The first VLI_HEAD bytes are tested in this order, strongest evidence
  * first: a VLB header ("VLIB.1", or a '#' comment line, which no other
@@ -15,6 +15,8 @@
  * remaining image formats by their own magic numbers.  A gzip stream
  * (1f 8b) is looked into: the same tests run on its first decompressed
  * bytes, and only NIfTI (.nii.gz) is read compressed, by nifticlib.
+ * The reader is handed the bytes it was chosen by (vli_file.head), so a
+ * header that fits in them is not read again.
  */
 #include <errno.h>
 #include <locale.h>
@@ -103,6 +105,24 @@ static vlenum gzip_read(vli_file *src, vld_dataset **out, int *k, char why[VLI_W
 #endif
 }
 
+#ifdef VLIB_HAVE_ZLIB
+vlenum vli_gz_open(FILE *f, off_t at, gzFile *z)
+{
+    /* the duplicate shares f's offset: from `at`, whatever f buffered */
+    int fd = at < 0 ? -1 : dup(fileno(f));
+    if (fd < 0 || lseek(fd, at, SEEK_SET) != at) {
+        if (fd >= 0)
+            close(fd);
+        return ERR_FILEERROR;
+    }
+    if (!(*z = gzdopen(fd, "rb"))) {
+        close(fd);
+        return ERR_INSUFFICIENTMEMORY;
+    }
+    return ERR_OK;
+}
+#endif
+
 /* The first decompressed bytes of the gzip stream f into b (at most n);
  * their count, 0 when nothing could be decompressed.  f is left at its
  * start. */
@@ -110,15 +130,11 @@ static size_t gzip_head(FILE *f, unsigned char *b, size_t n)
 {
     size_t got = 0;
 #ifdef VLIB_HAVE_ZLIB
-    /* the duplicate shares f's offset: from the start, whatever f buffered */
-    int fd = dup(fileno(f));
-    gzFile z = fd < 0 || lseek(fd, 0, SEEK_SET) != 0 ? NULL : gzdopen(fd, "rb");
-    if (z) {
+    gzFile z;
+    if (vli_gz_open(f, 0, &z) == ERR_OK) {
         int r = gzread(z, b, (unsigned)n);
         got = r > 0 ? (size_t)r : 0;
         gzclose(z);
-    } else if (fd >= 0) {
-        close(fd);
     }
 #else
     (void)b;
@@ -128,9 +144,11 @@ static size_t gzip_head(FILE *f, unsigned char *b, size_t n)
     return got;
 }
 
-/* The reader for a file that begins with the n bytes b. */
-static reader reader_of(const unsigned char *b, size_t n, const vli_file *src)
+/* The reader for src, by the bytes it begins with. */
+static reader reader_of(const vli_file *src)
 {
+    const unsigned char *b = src->head;
+    size_t n = src->n_head;
     if (src->gzip)
         return vli_nifti_sniff(b, n) ? vli_nifti_read : gzip_read;
     /* a VLB header may open with comment lines; no other format starts with '#' */
@@ -167,15 +185,14 @@ vlenum vli_load_named(const char *path, vld_dataset **out, int *k, char format[V
         fclose(f);
         return vli_fail(why, ERR_FILEERROR, "%s: not a regular file", path);
     }
-    vli_file src = {f, path, (uintmax_t)st.st_size, 0, ""};
     unsigned char head[VLI_HEAD];
     size_t n = fread(head, 1, sizeof head, f);
     rewind(f);
-    if (n >= 2 && head[0] == 0x1f && head[1] == 0x8b) {
-        src.gzip = 1;
+    int gzip = n >= 2 && head[0] == 0x1f && head[1] == 0x8b;
+    if (gzip)
         n = gzip_head(f, head, sizeof head);
-    }
-    vlenum e = reader_of(head, n, &src)(&src, out, k, reason);
+    vli_file src = {f, path, (uintmax_t)st.st_size, gzip, head, n, ""};
+    vlenum e = reader_of(&src)(&src, out, k, reason);
     fclose(f);
     if (e != ERR_OK)
         return vli_fail(why, e, "%s: %s", path, reason[0] ? reason : "out of memory");

@@ -352,12 +352,9 @@ static vlenum load_data(const meta_header *h, FILE *f, uintmax_t offset, vld_sto
         vli_raw r = {f, offset, {h->dim[0], h->dim[1], h->dim[2]}, h->k, h->type, h->order, 1};
         return vli_raw_load(&r, out, why);
     }
-    size_t bytes;
-    vlenum e = vli_raw_bytes(h->dim, h->k, h->type, &bytes, why);
+    vlenum e = vli_raw_new(h->dim, h->k, h->type, out, why);
     if (e != ERR_OK)
         return e;
-    if ((e = vld_store_new(out, h->dim, h->k, h->type)) != ERR_OK)
-        return e == ERR_BADPARAMS ? vli_fail(why, ERR_FILEERROR, "bad dimensions") : e;
     if (offset > (uintmax_t)INTMAX_MAX || fseeko(f, (off_t)offset, SEEK_SET) != 0)
         e = vli_fail(why, ERR_FILEERROR, "no MetaImage data at byte %ju", offset);
     else

@@ -41,22 +41,12 @@
 #include <nifti2_io.h>
 #endif
 
-static uint32_t le32(const unsigned char *b)
-{
-    return (uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 | (uint32_t)b[3] << 24;
-}
-
-static uint32_t be32(const unsigned char *b)
-{
-    return (uint32_t)b[3] | (uint32_t)b[2] << 8 | (uint32_t)b[1] << 16 | (uint32_t)b[0] << 24;
-}
-
 int vli_nifti_sniff(const unsigned char *b, size_t n)
 {
-    if (n >= 348 && (le32(b) == 348 || be32(b) == 348)
+    if (n >= 348 && (vli_get32(b, VL_LITTLE) == 348 || vli_get32(b, VL_BIG) == 348)
         && (memcmp(b + 344, "n+1", 4) == 0 || memcmp(b + 344, "ni1", 4) == 0))
         return 1;
-    if (n >= 540 && (le32(b) == 540 || be32(b) == 540)
+    if (n >= 540 && (vli_get32(b, VL_LITTLE) == 540 || vli_get32(b, VL_BIG) == 540)
         && (memcmp(b + 4, "n+2\0\r\n\032\n", 8) == 0 || memcmp(b + 4, "ni2\0\r\n\032\n", 8) == 0))
         return 2;
     return 0;
@@ -126,14 +116,13 @@ static nifti_image *converted(nifti_image *nim, char why[VLI_WHY])
     return nim;
 }
 
-/* The nifti_image of the header at the start of z (NIfTI version ver);
- * *swapped tells whether the file is in the other byte order.  NULL with
- * why set when nifticlib does not accept it. */
-static nifti_image *read_header(znzFile z, const char *path, int *ver, int *swapped,
-                                char why[VLI_WHY])
+/* The nifti_image of the header that the n bytes b (decompressed) of the
+ * file path begin with (NIfTI version ver); *swapped tells whether the
+ * file is in the other byte order.  NULL with why set when nifticlib does
+ * not accept it. */
+static nifti_image *read_header(const unsigned char *b, size_t n, const char *path, int *ver,
+                                int *swapped, char why[VLI_WHY])
 {
-    unsigned char b[540];
-    size_t n = znzread(b, 1, sizeof b, z);
     *ver = vli_nifti_sniff(b, n);
     if (*ver == 1) {
         nifti_1_header h;
@@ -191,12 +180,10 @@ static vlenum read_stream(znzFile z, uintmax_t offset, const int dim[3], int k, 
                           vld_store **out, char why[VLI_WHY])
 {
     vld_store *s;
-    size_t bytes;
-    vlenum e = vli_raw_bytes(dim, k, type, &bytes, why);
+    vlenum e = vli_raw_new(dim, k, type, &s, why);
     if (e != ERR_OK)
         return e;
-    if ((e = vld_store_new(&s, dim, k, type)) != ERR_OK)
-        return e == ERR_BADPARAMS ? vli_fail(why, ERR_FILEERROR, "bad dimensions") : e;
+    size_t bytes = s->bytes;
     if (offset > (uintmax_t)INTMAX_MAX || znzseek(z, (znz_off_t)offset, SEEK_SET) < 0) {
         vld_store_release(s);
         return vli_fail(why, ERR_FILEERROR, "no data at byte %ju", offset);
@@ -256,12 +243,8 @@ vlenum vli_nifti_read(vli_file *src, vld_dataset **out, int *k, char why[VLI_WHY
     pthread_once(&quiet_once, quiet);
     if (src->gzip && !nifti_compiled_with_zlib())
         return vli_fail(why, ERR_FILEERROR, "gzip-compressed NIfTI, but nifticlib has no zlib");
-    znzFile z = znzopen(src->path, "rb", 1);
-    if (znz_isnull(z))
-        return vli_fail(why, ERR_FILEERROR, "nifticlib cannot open the file");
     int ver, swapped = 0;
-    nifti_image *nim = read_header(z, src->path, &ver, &swapped, why);
-    znzclose(z);
+    nifti_image *nim = read_header(src->head, src->n_head, src->path, &ver, &swapped, why);
     if (!nim)
         return ERR_FILEERROR;
 

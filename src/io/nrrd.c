@@ -34,7 +34,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <unistd.h>
 
 #include "io/io.h"
 #include "util/util.h"
@@ -166,22 +165,13 @@ static vlenum read_gzip(FILE *data, long skip, const nrrd_layout *l, vlenum orde
         return e;
     if (skip < 0)
         return vli_fail(why, ERR_FILEERROR, "NRRD byte skip %ld with gzip data", skip);
-    off_t at = ftello(data);
-    int fd = at < 0 ? -1 : dup(fileno(data));
-    if (fd < 0 || lseek(fd, at, SEEK_SET) != at) {
-        if (fd >= 0)
-            close(fd);
-        return vli_fail(why, ERR_FILEERROR, "cannot find the NRRD data");
-    }
-    gzFile z = gzdopen(fd, "rb");
-    if (!z) {
-        close(fd);
-        return ERR_INSUFFICIENTMEMORY;
-    }
+    gzFile z;
+    if ((e = vli_gz_open(data, ftello(data), &z)) != ERR_OK)
+        return e == ERR_FILEERROR ? vli_fail(why, e, "cannot find the NRRD data") : e;
     vld_store *s;
     if ((e = vld_store_new(&s, l->dim, l->k, l->type)) != ERR_OK) {
         gzclose(z);
-        return e == ERR_BADPARAMS ? vli_fail(why, ERR_FILEERROR, "bad dimensions") : e;
+        return e;                       /* memory: vli_raw_bytes took the dimensions */
     }
     size_t done = 0;
     int bad = skip > 0 && gzseek(z, skip, SEEK_CUR) < 0;

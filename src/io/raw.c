@@ -2,7 +2,8 @@
  * raw.c - payloads of raw voxels, shared by every volume reader: where a
  * file's voxels lie, whether they are mapped or read, and how they are
  * made what a store holds (native byte order, channels interleaved, no
- * NaNs); the raw writer; file names relative to a header.
+ * NaNs); header fields in either byte order; the raw writer; file names
+ * relative to a header.
  *
  * Mapping.  A payload of at least VLI_MAP_MIN bytes that is already in
  * native order, interleaved and aligned for its type in the file is
@@ -52,6 +53,17 @@ void vli_swap(void *p, size_t count, size_t size)
             b[i] = b[size - 1 - i];
             b[size - 1 - i] = t;
         }
+}
+
+unsigned vli_get16(const unsigned char *b, vlenum order)
+{
+    return order == VL_BIG ? (unsigned)b[0] << 8 | b[1] : (unsigned)b[1] << 8 | b[0];
+}
+
+uint32_t vli_get32(const unsigned char *b, vlenum order)
+{
+    return order == VL_BIG ? (uint32_t)vli_get16(b, order) << 16 | vli_get16(b + 2, order)
+                           : (uint32_t)vli_get16(b + 2, order) << 16 | vli_get16(b, order);
 }
 
 void vli_clear_nans(vld_store *s)
@@ -123,15 +135,18 @@ static vld_store *map_store(const vli_raw *r, size_t bytes, vlenum *e)
 
 vlenum vli_raw_bytes(const int dim[3], int k, vlenum type, size_t *bytes, char why[VLI_WHY])
 {
-    size_t n = vld_type_size(type);
-    int ok = n && k >= 1 && vl_mul_size(n, (size_t)k, &n);
-    for (int a = 0; a < 3; a++)
-        ok = ok && dim[a] >= 1 && vl_mul_size(n, (size_t)dim[a], &n);
-    if (!ok)
+    if (!vld_store_bytes(dim, k, type, bytes))
         return vli_fail(why, ERR_FILEERROR, "dimensions %d x %d x %d x %d are not a volume", dim[0],
                         dim[1], dim[2], k);
-    *bytes = n;
     return ERR_OK;
+}
+
+vlenum vli_raw_new(const int dim[3], int k, vlenum type, vld_store **out, char why[VLI_WHY])
+{
+    size_t bytes;
+    vlenum e = vli_raw_bytes(dim, k, type, &bytes, why);
+    /* vld_store_new accepts what vli_raw_bytes does: it can only run out of memory */
+    return e == ERR_OK ? vld_store_new(out, dim, k, type) : e;
 }
 
 vlenum vli_raw_load(const vli_raw *r, vld_store **out, char why[VLI_WHY])
@@ -158,7 +173,7 @@ vlenum vli_raw_load(const vli_raw *r, vld_store **out, char why[VLI_WHY])
     }
     if (!s) {
         if ((e = vld_store_new(&s, r->dim, r->k, r->type)) != ERR_OK)
-            return e == ERR_BADPARAMS ? vli_fail(why, ERR_FILEERROR, "bad dimensions") : e;
+            return e;                   /* memory: vli_raw_bytes took the dimensions */
         if (r->offset > (uintmax_t)INTMAX_MAX || fseeko(r->f, (off_t)r->offset, SEEK_SET) != 0
             || fread(s->data, 1, bytes, r->f) != bytes) {
             vld_store_release(s);

@@ -26,12 +26,11 @@
  * others are read and, in the other byte order, swapped in place.
  *
  * Numbers in a header are read and written in the C locale (on this
- * thread only, with uselocale), so a program that set LC_NUMERIC to a
+ * thread only, vli_c_numbers), so a program that set LC_NUMERIC to a
  * decimal comma still writes "0.5" and reads what others wrote.
  */
 #include <errno.h>
 #include <limits.h>
-#include <locale.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -49,28 +48,6 @@ static const struct { const char *name; vlenum type; } type_names[] = {
     {"uint8", VL_UINT8}, {"int8", VL_INT8}, {"uint16", VL_UINT16}, {"int16", VL_INT16},
     {"uint32", VL_UINT32}, {"int32", VL_INT32}, {"float", VL_FLOAT}, {"double", VL_DOUBLE},
 };
-
-/* The C locale for numbers on this thread: returns what to give
- * c_locale_end (if the C locale cannot be made, the current one stays). */
-typedef struct c_locale {
-    locale_t c, old;
-} c_locale;
-
-static c_locale c_locale_begin(void)
-{
-    c_locale l = {newlocale(LC_NUMERIC_MASK, "C", (locale_t)0), (locale_t)0};
-    if (l.c)
-        l.old = uselocale(l.c);
-    return l;
-}
-
-static void c_locale_end(c_locale l)
-{
-    if (l.c) {
-        uselocale(l.old);
-        freelocale(l.c);
-    }
-}
 
 /* ---- reading ------------------------------------------------------------ */
 
@@ -183,11 +160,8 @@ static vlenum read_header(hdr_reader *r, vlb_header *h, char why[VLI_WHY])
         return vli_fail(why, ERR_FILEERROR, "bad elements-per-voxel line (a positive integer)");
     if (next_entry(r) != 1 || !(h->type = type_of(r->line)))
         return vli_fail(why, ERR_FILEERROR, "bad voxel type '%s'", r->line);
-    size_t n = vld_type_size(h->type);
-    int ok = vl_mul_size(n, (size_t)h->k, &n);
-    for (int a = 0; a < 3; a++)
-        ok = ok && vl_mul_size(n, (size_t)h->dim[a], &n);
-    if (!ok)
+    size_t n;
+    if (!vld_store_bytes(h->dim, h->k, h->type, &n))
         return vli_fail(why, ERR_FILEERROR, "dimensions %d x %d x %d x %d overflow", h->dim[0],
                         h->dim[1], h->dim[2], h->k);
     if (n > r->limit || r->limit - n < r->pos)
@@ -237,13 +211,25 @@ static vlenum read_header(hdr_reader *r, vlb_header *h, char why[VLI_WHY])
     return ERR_OK;
 }
 
+/* read_header's arguments, for vli_c_numbers */
+typedef struct vlb_parse {
+    hdr_reader *r;
+    vlb_header *h;
+    char *why;
+} vlb_parse;
+
+static vlenum read_in_c(void *misc)
+{
+    vlb_parse *p = misc;
+    return read_header(p->r, p->h, p->why);
+}
+
 vlenum vli_vlb_read(vli_file *src, vld_dataset **out, int *k, char why[VLI_WHY])
 {
     hdr_reader r = {src->f, 0, src->size, ""};
     vlb_header h;
-    c_locale l = c_locale_begin();
-    vlenum e = read_header(&r, &h, why);
-    c_locale_end(l);
+    vlb_parse args = {&r, &h, why};
+    vlenum e = vli_c_numbers(read_in_c, &args);
     if (e != ERR_OK)
         return e;
 
@@ -276,14 +262,20 @@ typedef struct vlb_job {
     size_t bytes;
 } vlb_job;
 
-static vlenum vlb_body(FILE *f, const void *misc, char why[VLI_WHY])
+/* put_header's arguments, for vli_c_numbers */
+typedef struct vlb_print {
+    FILE *f;
+    const vli_vlb *h;
+} vlb_print;
+
+/* Print the header; ERR_OK (a failed write is found when vli_write_atomic
+ * flushes the file). */
+static vlenum put_header(void *misc)
 {
-    const vlb_job *job = misc;
-    const vli_vlb *h = job->h;
-    const char *name = vli_type_name(h->type);
-    fprintf(f, VLB_MAGIC "\n%d %d %d\n%d\n%s\n%s\n", h->dim[0], h->dim[1], h->dim[2], h->k, name,
-            h->endian == VL_BIG ? "big" : "little");
-    c_locale l = c_locale_begin();
+    FILE *f = ((vlb_print *)misc)->f;
+    const vli_vlb *h = ((vlb_print *)misc)->h;
+    fprintf(f, VLB_MAGIC "\n%d %d %d\n%d\n%s\n%s\n", h->dim[0], h->dim[1], h->dim[2], h->k,
+            vli_type_name(h->type), h->endian == VL_BIG ? "big" : "little");
     if (h->has_cell || h->has_range) {
         const double one[3] = {1, 1, 1};
         const double *c = h->has_cell ? h->cell : one;
@@ -291,7 +283,15 @@ static vlenum vlb_body(FILE *f, const void *misc, char why[VLI_WHY])
     }
     if (h->has_range)
         fprintf(f, "%.17g %.17g\n%.17g %.17g\n", h->min, h->max, h->nmin, h->nmax);
-    c_locale_end(l);
+    return ERR_OK;
+}
+
+static vlenum vlb_body(FILE *f, const void *misc, char why[VLI_WHY])
+{
+    const vlb_job *job = misc;
+    const vli_vlb *h = job->h;
+    vlb_print args = {f, h};
+    vli_c_numbers(put_header, &args);   /* ERR_OK */
 
     size_t size = vld_type_size(h->type);
     if (h->endian == vli_native_order() || size == 1) {
@@ -319,13 +319,10 @@ static vlenum vlb_body(FILE *f, const void *misc, char why[VLI_WHY])
 
 vlenum vli_vlb_write(const char *path, const vli_vlb *h, const void *data, char why[VLI_WHY])
 {
-    size_t n = vld_type_size(h->type);
-    if (!n || !data || (h->endian != VL_BIG && h->endian != VL_LITTLE))
+    size_t n;
+    if (!vld_type_size(h->type) || !data || (h->endian != VL_BIG && h->endian != VL_LITTLE))
         return vli_fail(why, ERR_FILEERROR, "bad VLB description (type, byte order or data)");
-    int ok = h->k >= 1 && vl_mul_size(n, (size_t)h->k, &n);
-    for (int a = 0; a < 3; a++)
-        ok = ok && h->dim[a] >= 1 && vl_mul_size(n, (size_t)h->dim[a], &n);
-    if (!ok)
+    if (!vld_store_bytes(h->dim, h->k, h->type, &n))
         return vli_fail(why, ERR_FILEERROR, "bad VLB dimensions");
     if (h->has_cell && !(h->cell[0] > 0 && h->cell[1] > 0 && h->cell[2] > 0 && isfinite(h->cell[0])
                          && isfinite(h->cell[1]) && isfinite(h->cell[2])))
