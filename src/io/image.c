@@ -400,6 +400,12 @@ static vlenum pnm_body(FILE *f, const void *misc, char why[VLI_WHY])
     const img_job *j = misc;
     int grey = j->fmt == FMT_PGM, oc = grey ? 1 : 3, bps = j->bits / 8;
     fprintf(f, "P%c\n%d %d\n%d\n", grey ? '5' : '6', j->w, j->h, j->bits == 16 ? 65535 : 255);
+    if (!grey && j->c == 3 && bps == 1) {   /* 8-bit RGB: the pixels as they are */
+        size_t n = (size_t)j->w * (size_t)j->h * 3;
+        if (fwrite(j->pixels, 1, n, f) != n)
+            return vli_fail(why, ERR_FILEERROR, "write failed");
+        return ERR_OK;
+    }
     unsigned char *row = vl_malloc((size_t)j->w * (size_t)(oc * bps));
     if (!row)
         return ERR_INSUFFICIENTMEMORY;
