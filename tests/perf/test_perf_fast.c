@@ -4,10 +4,11 @@
  * four times: as it is (fast path with its AVX2 scans where the
  * processor has them), with VL_NOFAST=simd (the fast path's scalar
  * loops) and with VL_NOFAST=1 (the general evaluator), and the images
- * must agree within 1/255 in every channel of every pixel; without the
- * view map (VL_NOFAST=map) the image must be the same bytes.  The scenes
- * cover DVR with and without normals, lit and unlit, point and
- * directional lights, vlFlipNormal, MIP with non-decreasing and other
+ * must agree within 1/255 in every channel of every pixel; the scalar
+ * loops' image, and the image without the view map (VL_NOFAST=map), must
+ * be the fast one's bytes.  The scenes cover DVR with and without
+ * normals, lit and unlit, point and directional lights, vlFlipNormal,
+ * MIP with non-decreasing and other
  * transfer functions, ramps and lookup tables, nearest and trilinear
  * filters, uint8 and float data, normalisation, a step size other than
  * the opacity's, a second channel, a vlBoundary crop, rotated, scaled,
@@ -275,9 +276,11 @@ static void check(const scene *sc)
     assert_true(d1 <= 1);
     assert_true(d2 <= 1);
     assert_true(distinct >= 12);   /* a picture, not a blank */
-    /* the view map skips only samples the walk would skip: the same bytes */
+    /* the view map skips only samples the walk would skip, the scans only
+     * samples that cannot be the pick: the same bytes */
     assert_true(f_nomap);
     assert_memory_equal(fast, nomap, W * H * 3);
+    assert_memory_equal(fast, scalar, W * H * 3);
     free(nomap);
     free(fast);
     free(scalar);
