@@ -139,3 +139,24 @@ void vlr_camera_ray(const vlr_cam *cam, double px, double py, vlr_ray *r)
         r->tmax = 0;
     }
 }
+
+void vlr_camera_footprint(const vlr_cam *cam, const double lo[3], const double hi[3], double r[4])
+{
+    double box[4] = {INFINITY, -INFINITY, INFINITY, -INFINITY};
+    for (int k = 0; k < 8; k++) {
+        double P[3] = {k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2]}, q[3];
+        vl_v3_sub(q, P, cam->centre);
+        /* the window point p = centre + a r - b u of the ray through P */
+        double px = (vl_v3_dot(q, cam->r) / cam->ww + 0.5) * cam->w;
+        double py = (-vl_v3_dot(q, cam->u) / cam->wh + 0.5) * cam->h;
+        box[0] = px < box[0] ? px : box[0];
+        box[1] = px > box[1] ? px : box[1];
+        box[2] = py < box[2] ? py : box[2];
+        box[3] = py > box[3] ? py : box[3];
+    }
+    int ok = cam->ortho;
+    for (int i = 0; i < 4; i++)
+        ok = ok && isfinite(box[i]);
+    for (int i = 0; i < 4; i++)
+        r[i] = !ok ? (i & 1 ? INFINITY : -INFINITY) : box[i] + (i & 1 ? 1 : -1);
+}

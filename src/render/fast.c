@@ -20,7 +20,7 @@
  *   0. The view (orthographic views): a map of where the rays meet blocks
  *      that are not transparent (vlr_fast_view) starts each ray at the
  *      first it can meet and ends it past the last; image blocks whose
- *      rays meet none are background without a ray traced.
+ *      rays meet none are background without a ray traced (render.c).
  *   1. Blocks.  The samples are walked block by block of the macro-cell
  *      grid (a 3D DDA in sample units, fwalk).  In a transparent block the
  *      ray jumps past the cube of blocks the leap table says is
@@ -404,50 +404,43 @@ int vlr_fast_misses(const vlr_obj *ob, const vlr_ray *r)
     return vmap_cell(vm, x) == -1;
 }
 
-/* Whether the view map of every object the view's rays see says that
- * none of the rays through the image rectangle x0 .. x1 x y0 .. y1 (pixel
- * units) meets anything visible of it.  The rays' (u, v) are an affine
- * function of the pixel position (camera.c's window point; the origin's
- * shift along the view changes neither), so they lie within the corners'
- * bounding box: a cell more on each side covers the rounding. */
-int vlr_fast_view_empty(const vlr_ctx *c, double x0, double y0, double x1, double y1)
+/* The view's rays through the image rectangle x0 .. x1 x y0 .. y1 (pixel
+ * units) are an affine function of the pixel position (camera.c's window
+ * point; the origin's shift along the view changes neither u nor v), so
+ * their (u, v) lie within the corners' bounding box: a cell more on each
+ * side covers the rounding. */
+int vlr_fast_block_misses(const vlr_ctx *c, const vlr_obj *ob, double x0, double y0, double x1,
+                          double y1)
 {
     const vlr_cam *cam = &c->cam;
-    for (int j = 0; j < c->n_objs; j++) {
-        const vlr_obj *ob = &c->objs[j];
-        const vlr_vmap *vm = ob->fast ? ob->fast->vmap : NULL;
-        if (!(ob->toggles & VL_VISIBLE))
-            continue;
-        if (!vm)
-            return 0;
-        double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-        for (int k = 0; k < 4; k++) {
-            double px = k & 1 ? x1 : x0, py = k & 2 ? y1 : y0, p[3], x[3];
-            double a = (px / cam->w - 0.5) * cam->ww, b = (py / cam->h - 0.5) * cam->wh;
-            vl_v3_madd(p, cam->centre, cam->r, a);
-            vl_v3_madd(p, p, cam->u, -b);
-            for (int i = 0; i < 3; i++) {
-                const double *w = ob->fast->w2v[i];
-                x[i] = w[0] * p[0] + w[1] * p[1] + w[2] * p[2] + w[3];
-            }
-            double uv[2] = {(x[vm->a] - vm->ra * x[vm->m] - vm->u0) * vm->inv_h,
-                            (x[vm->b] - vm->rb * x[vm->m] - vm->v0) * vm->inv_h};
-            for (int i = 0; i < 2; i++) {
-                if (!isfinite(uv[i]))
-                    return 0;
-                lo[i] = uv[i] < lo[i] ? uv[i] : lo[i];
-                hi[i] = uv[i] > hi[i] ? uv[i] : hi[i];
-            }
+    const vlr_vmap *vm = ob->fast ? ob->fast->vmap : NULL;
+    if (!vm)
+        return 0;
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    for (int k = 0; k < 4; k++) {
+        double px = k & 1 ? x1 : x0, py = k & 2 ? y1 : y0, p[3], x[3];
+        double a = (px / cam->w - 0.5) * cam->ww, b = (py / cam->h - 0.5) * cam->wh;
+        vl_v3_madd(p, cam->centre, cam->r, a);
+        vl_v3_madd(p, p, cam->u, -b);
+        for (int i = 0; i < 3; i++) {
+            const double *w = ob->fast->w2v[i];
+            x[i] = w[0] * p[0] + w[1] * p[1] + w[2] * p[2] + w[3];
         }
-        double u0 = floor(lo[0]) - 1, u1 = floor(hi[0]) + 1;
-        double v0 = floor(lo[1]) - 1, v1 = floor(hi[1]) + 1;
-        if (u1 < 0 || v1 < 0 || u0 >= vm->gu || v0 >= vm->gv)
-            continue;   /* off the grid: past every block */
-        if (vmap_count(vm, u0 > 0 ? (int)u0 : 0, u1 < vm->gu - 1 ? (int)u1 : vm->gu - 1,
-                       v0 > 0 ? (int)v0 : 0, v1 < vm->gv - 1 ? (int)v1 : vm->gv - 1))
-            return 0;
+        double uv[2] = {(x[vm->a] - vm->ra * x[vm->m] - vm->u0) * vm->inv_h,
+                        (x[vm->b] - vm->rb * x[vm->m] - vm->v0) * vm->inv_h};
+        for (int i = 0; i < 2; i++) {
+            if (!isfinite(uv[i]))
+                return 0;
+            lo[i] = uv[i] < lo[i] ? uv[i] : lo[i];
+            hi[i] = uv[i] > hi[i] ? uv[i] : hi[i];
+        }
     }
-    return 1;
+    double u0 = floor(lo[0]) - 1, u1 = floor(hi[0]) + 1;
+    double v0 = floor(lo[1]) - 1, v1 = floor(hi[1]) + 1;
+    if (u1 < 0 || v1 < 0 || u0 >= vm->gu || v0 >= vm->gv)
+        return 1;   /* off the grid: past every unit */
+    return !vmap_count(vm, u0 > 0 ? (int)u0 : 0, u1 < vm->gu - 1 ? (int)u1 : vm->gu - 1,
+                       v0 > 0 ? (int)v0 : 0, v1 < vm->gv - 1 ? (int)v1 : vm->gv - 1);
 }
 
 /* Leave out of ray fr the samples the view map says lie in transparent

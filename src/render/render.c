@@ -102,8 +102,10 @@ int vlr_ctx_init(vlr_ctx *c, const vls_scene *s)
     c->levels = c->ray_depth + 2;
     if (s->has_camera && s->w > 0 && s->h > 0) {
         vlr_camera_init(&c->cam, s, c->objs, c->n_objs);
-        for (int i = 0; i < c->n_objs; i++)
+        for (int i = 0; i < c->n_objs; i++) {
+            vlr_camera_footprint(&c->cam, c->objs[i].o->lo, c->objs[i].o->hi, c->objs[i].prect);
             vlr_fast_view(c, &c->objs[i]);
+        }
     }
     return 1;
 }
@@ -187,9 +189,27 @@ static void pixel(const image_job *j, vlr_worker *w, int x, int y, int empty)
 }
 
 /* The tile in blocks of VLR_BLOCK x VLR_BLOCK pixels, each asked first
- * whether the view map (orthographic views of fast objects) says all its
- * rays miss: most of an image is often empty space around the object. */
+ * whether all its rays miss (orthographic views): most of an image is
+ * often empty space around the objects. */
 #define VLR_BLOCK 4
+
+/* Whether every ray of the view through the image rectangle x0 .. x1 x
+ * y0 .. y1 meets nothing: for each object the view's rays see, the
+ * rectangle lies outside its box's footprint, or its view map says so. */
+static int block_empty(const vlr_ctx *c, int x0, int y0, int x1, int y1)
+{
+    if (!c->cam.ortho)
+        return 0;
+    for (int i = 0; i < c->n_objs; i++) {
+        const vlr_obj *ob = &c->objs[i];
+        const double *r = ob->prect;
+        if (!(ob->toggles & VL_VISIBLE) || x1 < r[0] || x0 > r[1] || y1 < r[2] || y0 > r[3])
+            continue;
+        if (!vlr_fast_block_misses(c, ob, x0, y0, x1, y1))
+            return 0;
+    }
+    return 1;
+}
 
 static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
 {
@@ -198,7 +218,7 @@ static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
         for (int bx = x0; bx < x1; bx += VLR_BLOCK) {
             int ex = bx + VLR_BLOCK < x1 ? bx + VLR_BLOCK : x1;
             int ey = by + VLR_BLOCK < y1 ? by + VLR_BLOCK : y1;
-            if (j->c->cam.ortho && vlr_fast_view_empty(j->c, bx, by, ex, ey)) {
+            if (block_empty(j->c, bx, by, ex, ey)) {
                 /* the first pixel as a miss, its bytes for the others */
                 pixel(j, w, bx, by, 1);
                 for (int y = by; y < ey; y++)

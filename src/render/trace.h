@@ -39,6 +39,8 @@ typedef struct vlr_obj {
     const vls_surface *surf;
     int surf_off;              /* this object's slots in a level's surface values */
     struct vlr_fast *fast;     /* the fast path (fast.h), NULL: the general loop */
+    double prect[4];           /* orthographic views: the image rectangle (pixel units,
+                                  x0 x1 y0 y1) outside which no ray meets the world box */
 } vlr_obj;
 
 typedef struct vlr_light {
@@ -108,6 +110,10 @@ void vlr_camera_init(vlr_cam *cam, const vls_scene *s, const vlr_obj *objs, int 
 /* The primary ray through image point (px, py), pixel units from the top
  * left corner of the image (pixel (i,j)'s centre is (i + .5, j + .5)). */
 void vlr_camera_ray(const vlr_cam *cam, double px, double py, vlr_ray *r);
+/* An orthographic view's image rectangle r (pixel units: x0, x1, y0,
+ * y1) outside which no ray meets the box lo .. hi: the corners'
+ * projections, a pixel to spare; the whole plane when it cannot tell. */
+void vlr_camera_footprint(const vlr_cam *cam, const double lo[3], const double hi[3], double r[4]);
 
 /* ---- clipping (clip.c) -------------------------------------------------------- */
 
@@ -146,10 +152,11 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob);
  * nothing visible of object ob (which may take the general loop on it:
  * beside other objects).  0 when it cannot tell. */
 int vlr_fast_misses(const vlr_obj *ob, const vlr_ray *r);
-/* Whether the view's rays through the image rectangle x0 .. x1 x y0 .. y1
- * (pixel units) all meet nothing: every object they may see has a view
- * map that says so.  0 when that cannot be told. */
-int vlr_fast_view_empty(const vlr_ctx *c, double x0, double y0, double x1, double y1);
+/* Whether ob's view map says that the view's rays through the image
+ * rectangle x0 .. x1 x y0 .. y1 (pixel units) meet nothing visible of
+ * it; 0 when it cannot tell (no map). */
+int vlr_fast_block_misses(const vlr_ctx *c, const vlr_obj *ob, double x0, double y0, double x1,
+                          double y1);
 void vlr_fast_free(vlr_obj *ob);
 /* DVR: composite the samples of ray r in [t0, t1] through fast object ob
  * onto rgb, *a (shadow: absorb into *a only), as trace.c's loop would. */
