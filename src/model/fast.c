@@ -587,6 +587,8 @@ vlp_fast *vlp_fast_build(const vls_object *o)
             for (int i = 0; i < f->bdim[0]; i++)
                 block_bound(f, i, j, k);
     distance_table(f, 0, f->leap);
+    for (size_t n = 0; n < nb; n++)
+        f->n_blocks += f->bmax[n] > 0;
     if (o->set.render_type == VL_MIP && !level_tables(f, nb)) {
         vlp_fast_free(f);
         return NULL;
@@ -611,6 +613,8 @@ vlp_fast *vlp_fast_build(const vls_object *o)
                 job.top[lo]++;
         }
         vl_parallel_for((f->cdim[2] + 7) / 8, vl_thread_count(), clear_slabs, &job);
+        for (size_t n = 0; n < units; n++)
+            f->n_fine += f->fine[n];
     }
     return f;
 }

@@ -57,6 +57,7 @@ typedef struct vlp_fast {
     int field[VLS_NFIELDS];         /* node of each field */
     int bdim[3];                    /* macro cells per axis */
     double *bmax;                   /* greatest opacity a sample in the block may have */
+    size_t n_blocks;                /* blocks whose bmax is > 0 */
     /* MIP: level l's table is the chessboard distance to the nearest
      * block whose bmax exceeds lthr[l] (255 at most): while the maximum so
      * far is >= lthr[l], every block nearer is skipped; level 0 is leap */
@@ -79,6 +80,7 @@ typedef struct vlp_fast {
     uint8_t *fine;                  /* with clear: per VLP_FAST_FINE^3 cells (x fastest),
                                        1 when one of them is not clear (the view map's
                                        finer bound: render/fast.c) */
+    size_t n_fine;                  /* its units that are 1 */
 } vlp_fast;
 
 /* Component j of mapping m at x (mapping.c's vlp_map_value, inline). */

@@ -269,10 +269,8 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
         return;
     const vlp_fast *f = fa->pf;
     const int *dim = unit_dim(f);
-    size_t nu = (size_t)dim[0] * (size_t)dim[1] * (size_t)dim[2], clear = 0;
-    for (size_t n = 0; n < nu; n++)
-        clear += !unit_full(f, n);
-    if (clear < nu / 4)
+    size_t nu = (size_t)dim[0] * (size_t)dim[1] * (size_t)dim[2];
+    if (nu - (f->fine ? f->n_fine : f->n_blocks) < nu / 4)
         return;   /* too little to skip to pay for the map (MIP of a noisy scan) */
     vlr_vmap *vm = vl_calloc(1, sizeof *vm);
     if (!vm)
@@ -317,9 +315,10 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     int u[3], A = vm->a, B = vm->b;
     size_t st[3] = {1, (size_t)dim[0], (size_t)dim[0] * (size_t)dim[1]};
     for (u[m] = 0; u[m] < dim[m]; u[m]++)
-        for (u[B] = 0; u[B] < dim[B]; u[B]++)
-            for (u[A] = 0; u[A] < dim[A]; u[A]++) {
-                size_t n = u[0] * st[0] + u[1] * st[1] + u[2] * st[2];
+        for (u[B] = 0; u[B] < dim[B]; u[B]++) {
+            u[A] = 0;
+            size_t n = u[0] * st[0] + u[1] * st[1] + u[2] * st[2];
+            for (; u[A] < dim[A]; u[A]++, n += st[A]) {
                 if (!unit_full(f, n))
                     continue;
                 double end[3];
@@ -330,6 +329,7 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
                 footprint(vm, lo, hi, r);
                 fill(vm, r, lo[m], hi[m]);
             }
+        }
     vmap_sat(vm);
     fa->vmap = vm;
 }
