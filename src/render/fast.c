@@ -202,8 +202,9 @@ static void footprint(const vlr_vmap *vm, const double lo[3], const double hi[3]
     r[3] = hi[vm->b] - (sb0 > sb1 ? sb1 : sb0);
 }
 
-/* Mark the cells of (u, v) rectangle r as reaching x[m] in lo .. hi. */
-static void fill(vlr_vmap *vm, const double r[4], double lo, double hi)
+/* Mark the cells of (u, v) rectangle r as reaching x[m] in lo .. hi, in
+ * the arrays ml, mh (a band's: vmap_band). */
+static void fill(const vlr_vmap *vm, float *ml, float *mh, const double r[4], double lo, double hi)
 {
     /* the rectangle lies within the grid's (r - u0 >= 0: the casts floor) */
     int u0 = (int)((r[0] - vm->u0) * vm->inv_h), u1 = (int)((r[1] - vm->u0) * vm->inv_h);
@@ -212,7 +213,7 @@ static void fill(vlr_vmap *vm, const double r[4], double lo, double hi)
     v1 = v1 < vm->gv - 1 ? v1 : vm->gv - 1;
     float l = (float)lo, h = (float)hi;
     for (int v = v0; v <= v1; v++) {
-        float *cl = vm->lo + (size_t)v * (size_t)vm->gu, *ch = vm->hi + (size_t)v * (size_t)vm->gu;
+        float *cl = ml + (size_t)v * (size_t)vm->gu, *ch = mh + (size_t)v * (size_t)vm->gu;
         for (int u = u0; u <= u1; u++) {
             cl[u] = l < cl[u] ? l : cl[u];
             ch[u] = h > ch[u] ? h : ch[u];
@@ -251,6 +252,49 @@ static uint32_t vmap_count(const vlr_vmap *vm, int u0, int u1, int v0, int v1)
     size_t w = (size_t)vm->gu + 1;
     const uint32_t *top = vm->sat + (size_t)(v1 + 1) * w, *bot = vm->sat + (size_t)v0 * w;
     return top[u1 + 1] - top[u0] - bot[u1 + 1] + bot[u0];
+}
+
+/* The map's making, split among threads by slabs of units across m. */
+typedef struct vmap_job {
+    const vlp_fast *f;
+    const vlr_vmap *vm;
+    int bands;
+    size_t cells;
+} vmap_job;
+
+/* Band b (any thread): its slab's units into its own arrays (vm->lo and
+ * vm->hi hold one set a band).  Each run of full units along axis a is
+ * one box: a is not m, so the run's footprint is the union of its units'. */
+static void vmap_band(void *ctx, int band, int worker)
+{
+    const vmap_job *j = ctx;
+    const vlp_fast *f = j->f;
+    const vlr_vmap *vm = j->vm;
+    const int *dim = unit_dim(f);
+    int u[3], m = vm->m, A = vm->a, B = vm->b;
+    size_t st[3] = {1, (size_t)dim[0], (size_t)dim[0] * (size_t)dim[1]};
+    float *ml = vm->lo + (size_t)band * j->cells, *mh = vm->hi + (size_t)band * j->cells;
+    double lo[3], hi[3], end[3], r[4];
+    (void)worker;
+    for (size_t i = 0; i < j->cells; i++) {
+        ml[i] = INFINITY;
+        mh[i] = -INFINITY;
+    }
+    for (u[m] = dim[m] * band / j->bands; u[m] < dim[m] * (band + 1) / j->bands; u[m]++)
+        for (u[B] = 0; u[B] < dim[B]; u[B]++) {
+            u[A] = 0;
+            size_t n = u[0] * st[0] + u[1] * st[1] + u[2] * st[2];
+            for (; u[A] < dim[A]; u[A]++, n += st[A]) {
+                if (!unit_full(f, n))
+                    continue;
+                unit_box(f, u, lo, hi);
+                for (; u[A] + 1 < dim[A] && unit_full(f, n + st[A]); n += st[A])
+                    u[A]++;
+                unit_box(f, u, end, hi);
+                footprint(vm, lo, hi, r);
+                fill(vm, ml, mh, r, lo[m], hi[m]);
+            }
+        }
 }
 
 /* An orthographic view's rays are parallel: which blocks a ray meets
@@ -299,36 +343,21 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     vm->gu = (int)((r[1] - r[0]) / vm->h) + 1;
     vm->gv = (int)((r[3] - r[2]) / vm->h) + 1;
     size_t cells = (size_t)vm->gu * (size_t)vm->gv;
+    size_t bands = (size_t)(vl_thread_count() < dim[m] ? vl_thread_count() : dim[m]);
     if (!isfinite(vm->ra) || !isfinite(vm->rb) || !(vm->xd[m] != 0) ||
-        !(vm->lo = vl_malloc(cells * sizeof *vm->lo)) ||
-        !(vm->hi = vl_malloc(cells * sizeof *vm->hi)) ||
+        !(vm->lo = vl_malloc(bands * cells * sizeof *vm->lo)) ||
+        !(vm->hi = vl_malloc(bands * cells * sizeof *vm->hi)) ||
         !(vm->sat = vl_malloc(((size_t)vm->gu + 1) * ((size_t)vm->gv + 1) * sizeof *vm->sat))) {
         vmap_free(vm);
         return;
     }
-    for (size_t i = 0; i < cells; i++) {
-        vm->lo[i] = INFINITY;
-        vm->hi[i] = -INFINITY;
-    }
-    /* each run of full units along axis a as one box: a is not m, so the
-     * run's footprint is the union of its units' */
-    int u[3], A = vm->a, B = vm->b;
-    size_t st[3] = {1, (size_t)dim[0], (size_t)dim[0] * (size_t)dim[1]};
-    for (u[m] = 0; u[m] < dim[m]; u[m]++)
-        for (u[B] = 0; u[B] < dim[B]; u[B]++) {
-            u[A] = 0;
-            size_t n = u[0] * st[0] + u[1] * st[1] + u[2] * st[2];
-            for (; u[A] < dim[A]; u[A]++, n += st[A]) {
-                if (!unit_full(f, n))
-                    continue;
-                double end[3];
-                unit_box(f, u, lo, hi);
-                for (; u[A] + 1 < dim[A] && unit_full(f, n + st[A]); n += st[A])
-                    u[A]++;
-                unit_box(f, u, end, hi);
-                footprint(vm, lo, hi, r);
-                fill(vm, r, lo[m], hi[m]);
-            }
+    vmap_job job = {f, vm, (int)bands, cells};
+    vl_parallel_for((int)bands, (int)bands, vmap_band, &job);
+    for (size_t b = 1; b < bands; b++)   /* the bands' arrays merged into the first */
+        for (size_t i = 0; i < cells; i++) {
+            float l = vm->lo[b * cells + i], h = vm->hi[b * cells + i];
+            vm->lo[i] = l < vm->lo[i] ? l : vm->lo[i];
+            vm->hi[i] = h > vm->hi[i] ? h : vm->hi[i];
         }
     vmap_sat(vm);
     fa->vmap = vm;
