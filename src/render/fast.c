@@ -54,7 +54,9 @@
  * bound down (the scans halve, the walk without the level leaps costs
  * more than they save); the gradient of inner cells by six AVX2 gathers
  * of the corners' differences (a sixth fewer instructions, no faster:
- * gathers are slow).)
+ * gathers are slow); placing samples without the clamps in blocks with
+ * blocks on every side (2% fewer instructions); one call scanning MIP
+ * batches until one has a candidate (nearly every batch has one).)
  *
  * Which objects: DVR objects without refraction, without reflection (no
  * VL_REFLECTOBJECTS, or a specular coefficient that is never > 0) and
