@@ -160,8 +160,8 @@ static unsigned char *at(const image_job *j, int x, int y)
     return j->px + j->bpp * ((size_t)y * (size_t)j->c->cam.w + (size_t)x);
 }
 
-/* Pixel (x, y): the mean of its ss x ss rays.  `empty`: the view map
- * says every one meets nothing, so each is a miss (no colour, no
+/* Pixel (x, y): the mean of its ss x ss rays.  `empty`: every one is
+ * known to meet nothing (block_empty), so each is a miss (no colour, no
  * coverage) without being traced; the sums are the same. */
 static void pixel(const image_job *j, vlr_worker *w, int x, int y, int empty)
 {
