@@ -345,7 +345,11 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     vm->gu = (int)((r[1] - r[0]) / vm->h) + 1;
     vm->gv = (int)((r[3] - r[2]) / vm->h) + 1;
     size_t cells = (size_t)vm->gu * (size_t)vm->gv;
+    /* a slab of units a thread, each with arrays of the map's size: at
+     * most 8M cells in all (64 MB), fewer slabs for a huge map */
     size_t bands = (size_t)(vl_thread_count() < dim[m] ? vl_thread_count() : dim[m]);
+    if (bands * cells > ((size_t)1 << 23))
+        bands = cells < ((size_t)1 << 22) ? ((size_t)1 << 23) / cells : 1;
     if (!isfinite(vm->ra) || !isfinite(vm->rb) || !(vm->xd[m] != 0) ||
         !(vm->lo = vl_malloc(bands * cells * sizeof *vm->lo)) ||
         !(vm->hi = vl_malloc(bands * cells * sizeof *vm->hi)) ||
