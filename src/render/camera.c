@@ -104,11 +104,32 @@ void vlr_camera_init(vlr_cam *cam, const vls_scene *s, const vlr_obj *objs, int 
     }
 }
 
-void vlr_camera_ray(const vlr_cam *cam, double px, double py, vlr_ray *r)
+/* Image point (px, py)'s offsets from the window's centre: a along r, b
+ * along -u (rows run down). */
+static void offsets(const vlr_cam *cam, double px, double py, double *a, double *b)
 {
-    double a = (px / cam->w - 0.5) * cam->ww, b = (py / cam->h - 0.5) * cam->wh, p[3], to[3];
+    *a = (px / cam->w - 0.5) * cam->ww;
+    *b = (py / cam->h - 0.5) * cam->wh;
+}
+
+static void window(const vlr_cam *cam, double a, double b, double p[3])
+{
     vl_v3_madd(p, cam->centre, cam->r, a);
     vl_v3_madd(p, p, cam->u, -b);
+}
+
+void vlr_camera_window(const vlr_cam *cam, double px, double py, double p[3])
+{
+    double a, b;
+    offsets(cam, px, py, &a, &b);
+    window(cam, a, b, p);
+}
+
+void vlr_camera_ray(const vlr_cam *cam, double px, double py, vlr_ray *r)
+{
+    double a, b, p[3], to[3];
+    offsets(cam, px, py, &a, &b);
+    window(cam, a, b, p);
     r->tmax = INFINITY;
     if (cam->ortho) {
         vl_v3_copy(r->d, cam->d);
@@ -146,7 +167,7 @@ void vlr_camera_footprint(const vlr_cam *cam, const double lo[3], const double h
     for (int k = 0; k < 8; k++) {
         double P[3] = {k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2]}, q[3];
         vl_v3_sub(q, P, cam->centre);
-        /* the window point p = centre + a r - b u of the ray through P */
+        /* the inverse of offsets() for the ray through P */
         double px = (vl_v3_dot(q, cam->r) / cam->ww + 0.5) * cam->w;
         double py = (-vl_v3_dot(q, cam->u) / cam->wh + 0.5) * cam->h;
         box[0] = px < box[0] ? px : box[0];

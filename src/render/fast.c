@@ -172,6 +172,23 @@ static void ray_step(const vlr_obj *ob, const double d[3], double xd[3])
     }
 }
 
+/* World point p in voxel coordinates x. */
+static void to_voxels(const vlr_fast *fa, const double p[3], double x[3])
+{
+    for (int a = 0; a < 3; a++) {
+        const double *w = fa->w2v[a];
+        x[a] = w[0] * p[0] + w[1] * p[1] + w[2] * p[2] + w[3];
+    }
+}
+
+/* Where the view's line through voxel point x crosses the map's plane,
+ * in cells of the map's grid (vlr_vmap). */
+static void vmap_uv(const vlr_vmap *vm, const double x[3], double uv[2])
+{
+    uv[0] = (x[vm->a] - vm->ra * x[vm->m] - vm->u0) * vm->inv_h;
+    uv[1] = (x[vm->b] - vm->rb * x[vm->m] - vm->v0) * vm->inv_h;
+}
+
 /* The units a view map is made of: the fine grid's (DVR, with the cells'
  * bits: a unit holds a visible sample only where a cell is not clear) or
  * the blocks (one holds one only where its bound is > 0).  A unit of s
@@ -299,13 +316,13 @@ static void vmap_band(void *ctx, int band, int worker)
         }
 }
 
-/* An orthographic view's rays are parallel: which blocks a ray meets
+/* An orthographic view's rays are parallel: which units a ray meets
  * depends on where it crosses a plane only.  The map is made once per
- * render by projecting each block that is not transparent onto that
- * plane (a few hundred thousand cell updates for a 128^3 volume); a ray
- * then starts at the first block it can meet instead of walking every
+ * render by projecting each unit that is not empty onto that plane (4M
+ * instructions for a 128^2 x 84 volume, whatever the image size); a ray
+ * then starts at the first unit it can meet instead of walking every
  * block from the object's face, and a ray that meets none stops at once.
- * The box coordinates are whole numbers (blocks, with a voxel to spare),
+ * The box coordinates are whole numbers (units, with a voxel to spare),
  * so the floats of the map hold them exactly. */
 void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
 {
@@ -321,16 +338,17 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     vlr_vmap *vm = vl_calloc(1, sizeof *vm);
     if (!vm)
         return;
+    double xd[3];
     vl_v3_copy(vm->d, c->cam.d);
-    ray_step(ob, vm->d, vm->xd);
+    ray_step(ob, vm->d, xd);
     int m = 0;
     for (int a = 1; a < 3; a++)
-        m = fabs(vm->xd[a]) > fabs(vm->xd[m]) ? a : m;
+        m = fabs(xd[a]) > fabs(xd[m]) ? a : m;
     vm->m = m;
     vm->a = (m + 1) % 3;
     vm->b = (m + 2) % 3;
-    vm->ra = vm->xd[vm->a] / vm->xd[m];
-    vm->rb = vm->xd[vm->b] / vm->xd[m];
+    vm->ra = xd[vm->a] / xd[m];
+    vm->rb = xd[vm->b] / xd[m];
     double lo[3], hi[3], r[4];
     for (int a = 0; a < 3; a++)
         lo[a] = -2, hi[a] = f->dim[a] + 1.0;
@@ -350,7 +368,7 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     size_t bands = (size_t)(vl_thread_count() < dim[m] ? vl_thread_count() : dim[m]);
     if (bands * cells > ((size_t)1 << 23))
         bands = cells < ((size_t)1 << 22) ? ((size_t)1 << 23) / cells : 1;
-    if (!isfinite(vm->ra) || !isfinite(vm->rb) || !(vm->xd[m] != 0) ||
+    if (!isfinite(vm->ra) || !isfinite(vm->rb) || !(xd[m] != 0) ||
         !(vm->lo = vl_malloc(bands * cells * sizeof *vm->lo)) ||
         !(vm->hi = vl_malloc(bands * cells * sizeof *vm->hi)) ||
         !(vm->sat = vl_malloc(((size_t)vm->gu + 1) * ((size_t)vm->gv + 1) * sizeof *vm->sat))) {
@@ -395,48 +413,32 @@ static int fray_init(fray *fr, const vlr_obj *ob, const vlr_ray *r, double t0, d
         return 0;
     vl_v3_madd(p, r->o, r->d, t0 + 0.5 * s);
     ray_step(ob, r->d, fr->xd);
-    for (int a = 0; a < 3; a++) {
-        const double *w = ob->fast->w2v[a];
-        fr->xs[a] = w[0] * p[0] + w[1] * p[1] + w[2] * p[2] + w[3];
+    to_voxels(ob->fast, p, fr->xs);
+    for (int a = 0; a < 3; a++)
         fr->inv[a] = 1 / fr->xd[a];
-    }
     return 1;
 }
 
 /* Whether a and b are the same vector (a zero's sign aside: it changes
- * no step nor ratio the map uses). */
+ * no step nor ratio the map uses, the step being made from it alone). */
 static inline int same3(const double a[3], const double b[3])
 {
     return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
 }
 
 /* The map cell of the view's line through voxel point x: its index, -1
- * when the line meets no block that is not transparent, -2 when x is
- * not finite (no answer).  h is a power of 2: its inverse is exact. */
+ * when the line meets no unit that is not empty, -2 when x is not finite
+ * (no answer). */
 static ptrdiff_t vmap_cell(const vlr_vmap *vm, const double x[3])
 {
-    double xm = x[vm->m];
-    double u = (x[vm->a] - vm->ra * xm - vm->u0) * vm->inv_h;
-    double v = (x[vm->b] - vm->rb * xm - vm->v0) * vm->inv_h;
-    if (!(u == u && v == v))
+    double uv[2];
+    vmap_uv(vm, x, uv);
+    if (!(uv[0] == uv[0] && uv[1] == uv[1]))
         return -2;
-    if (!(u >= 0 && u < vm->gu && v >= 0 && v < vm->gv))
-        return -1;   /* off the grid: past every block */
-    size_t c = (size_t)v * (size_t)vm->gu + (size_t)u;   /* >= 0: the casts floor */
+    if (!(uv[0] >= 0 && uv[0] < vm->gu && uv[1] >= 0 && uv[1] < vm->gv))
+        return -1;   /* off the grid: past every unit */
+    size_t c = (size_t)uv[1] * (size_t)vm->gu + (size_t)uv[0];   /* >= 0: the casts floor */
     return vm->lo[c] <= vm->hi[c] ? (ptrdiff_t)c : -1;
-}
-
-int vlr_fast_misses(const vlr_obj *ob, const vlr_ray *r)
-{
-    const vlr_vmap *vm = ob->fast ? ob->fast->vmap : NULL;
-    double x[3];
-    if (!vm || !same3(vm->d, r->d))
-        return 0;
-    for (int a = 0; a < 3; a++) {
-        const double *w = ob->fast->w2v[a];
-        x[a] = w[0] * r->o[0] + w[1] * r->o[1] + w[2] * r->o[2] + w[3];
-    }
-    return vmap_cell(vm, x) == -1;
 }
 
 /* The view's rays through the image rectangle x0 .. x1 x y0 .. y1 (pixel
@@ -447,22 +449,15 @@ int vlr_fast_misses(const vlr_obj *ob, const vlr_ray *r)
 int vlr_fast_block_misses(const vlr_ctx *c, const vlr_obj *ob, double x0, double y0, double x1,
                           double y1)
 {
-    const vlr_cam *cam = &c->cam;
     const vlr_vmap *vm = ob->fast ? ob->fast->vmap : NULL;
     if (!vm)
         return 0;
     double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
     for (int k = 0; k < 4; k++) {
-        double px = k & 1 ? x1 : x0, py = k & 2 ? y1 : y0, p[3], x[3];
-        double a = (px / cam->w - 0.5) * cam->ww, b = (py / cam->h - 0.5) * cam->wh;
-        vl_v3_madd(p, cam->centre, cam->r, a);
-        vl_v3_madd(p, p, cam->u, -b);
-        for (int i = 0; i < 3; i++) {
-            const double *w = ob->fast->w2v[i];
-            x[i] = w[0] * p[0] + w[1] * p[1] + w[2] * p[2] + w[3];
-        }
-        double uv[2] = {(x[vm->a] - vm->ra * x[vm->m] - vm->u0) * vm->inv_h,
-                        (x[vm->b] - vm->rb * x[vm->m] - vm->v0) * vm->inv_h};
+        double p[3], x[3], uv[2];
+        vlr_camera_window(&c->cam, k & 1 ? x1 : x0, k & 2 ? y1 : y0, p);
+        to_voxels(ob->fast, p, x);
+        vmap_uv(vm, x, uv);
         for (int i = 0; i < 2; i++) {
             if (!isfinite(uv[i]))
                 return 0;
@@ -478,13 +473,13 @@ int vlr_fast_block_misses(const vlr_ctx *c, const vlr_obj *ob, double x0, double
                        v0 > 0 ? (int)v0 : 0, v1 < vm->gv - 1 ? (int)v1 : vm->gv - 1);
 }
 
-/* Leave out of ray fr the samples the view map says lie in transparent
- * blocks: the first left in *k, fr->n past the last; 0 when none is. */
-static int fray_narrow(const vlr_fast *fa, fray *fr, long *k)
+/* Leave out of ray fr (along d) the samples the view map says lie in
+ * empty units: the first left in *k, fr->n past the last; 0 when none is. */
+static int fray_narrow(const vlr_fast *fa, const double d[3], fray *fr, long *k)
 {
     const vlr_vmap *vm = fa->vmap;
     *k = 0;
-    if (!vm || !same3(vm->xd, fr->xd))
+    if (!vm || !same3(vm->d, d))
         return 1;   /* not a ray of the view */
     ptrdiff_t c = vmap_cell(vm, fr->xs);
     if (c < 0)
@@ -592,6 +587,18 @@ static inline long walk_end(const fwalk *w, const fray *fr, long k)
         return fr->n;
     long e = m >= 0 ? (long)m + 1 : 0;
     return e > k ? e : k;
+}
+
+/* With leap r (a leap table's) for the walk's block: when r > 1, leave
+ * the cube of blocks within r - 1 of it, on from sample *k, and start the
+ * walk again there; 1 then, 0 (nothing done) otherwise. */
+static inline int walk_leap(fwalk *w, const vlr_fast *fa, const fray *fr, long *k, int r)
+{
+    if (r <= 1)
+        return 0;
+    if ((*k = leave_cube(fa, fr, *k, w->b, r)) < fr->n)
+        walk_init(w, fa, fr, *k);
+    return 1;
 }
 
 /* On to the next block. */
@@ -743,9 +750,6 @@ GRADIENT(grad_f32, float, DIFF_F32)
 
 /* ---- fields and shading --------------------------------------------------------- */
 
-/* Opacity o of a sample clamped to [0,1], NaN -> 0 (as trace.c). */
-static inline double opacity(double o) { return o > 0 ? (o < 1 ? o : 1) : 0; }
-
 /* The raw opacity node at value v: a transfer function of v inline. */
 static inline double opacity_at(const vlp_fast *f, double v)
 {
@@ -767,7 +771,7 @@ static void fshade_init(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, f
 {
     const double *fv = ob->fast->f;
     for (int i = 0; i < 3; i++)
-        sh->amb[i] = fv[4] * c->ia[i] * fv[1 + i];
+        sh->amb[i] = vlr_ambient(c, fv, i);
     vl_v3_scale(sh->V, r->d, -1);
     for (int l = 0; l < c->n_lights; l++)
         if (c->lights[l].directional) {
@@ -837,7 +841,7 @@ static void colour(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, const 
         return;
     }
     for (int i = 0; i < 3; i++)
-        o[i] = fv[4] * c->ia[i] * fv[1 + i];
+        o[i] = vlr_ambient(c, fv, i);
     double N[3], len = 0;
     if (f->gscale != 0) {
         normal_at(fa, fs, N);
@@ -922,7 +926,7 @@ static inline unsigned lanes(long k, long end)
         const vlr_fast *fa = p->ob->fast;                                               \
         const vlp_fast *f = fa->pf;                                                     \
         double v = f->va + f->vb * recon(fa, d, fs, nn);                                \
-        double o = opacity(opacity_at(f, v));                                           \
+        double o = vlr_opacity(opacity_at(f, v));                                           \
         if (o == 0)                                                                     \
             return 0;                                                                   \
         double e = p->ob->expo;                                                         \
@@ -951,11 +955,8 @@ static inline unsigned lanes(long k, long end)
         walk_init(&w, fa, fr, k);                                                       \
         while (k < fr->n) {                                                             \
             int leap = f->leap[block_index(f, w.b)];                                    \
-            if (leap > 1) {                                                             \
-                if ((k = leave_cube(fa, fr, k, w.b, leap)) < fr->n)                     \
-                    walk_init(&w, fa, fr, k);                                           \
+            if (walk_leap(&w, fa, fr, &k, leap))                                        \
                 continue;                                                               \
-            }                                                                           \
             long end = walk_end(&w, fr, k);                                             \
             for (; !leap && k < end; k++) {                                             \
                 fsample fs;                                                             \
@@ -980,7 +981,7 @@ void vlr_fast_dvr(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double 
     const vlp_fast *f = ob->fast->pf;
     fray fr;
     long k;
-    if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(ob->fast, &fr, &k))
+    if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(ob->fast, r->d, &fr, &k))
         return;
     fdvr p = {.c = c, .ob = ob, .r = r, .fr = &fr, .t0 = t0, .shadow = shadow, .rgb = rgb,
               .acc = *a};
@@ -1044,25 +1045,18 @@ typedef struct fmip {
                     l--;                                                                \
                 leap = f->lleap[l][bi];                                                 \
             }                                                                           \
-            if (leap > 1) {                                                             \
-                if ((k = leave_cube(fa, fr, k, w.b, leap)) < fr->n)                     \
-                    walk_init(&w, fa, fr, k);                                           \
+            if (walk_leap(&w, fa, fr, &k, leap))                                        \
                 continue;                                                               \
-            }                                                                           \
             long end = walk_end(&w, fr, k);                                             \
-            if (bmax <= m->top) {                                                       \
-            } else if (simd) {                                                          \
-                for (; k < end && m->top < bmax; k += 8) {                              \
-                    int valid = fr->n - k < 8 ? (int)(fr->n - k) : 8;                   \
-                    unsigned u = vlr_scan8_min(&sc, k, valid, (float)(m->seen - fa->delta),  \
-                                               (float)fa->delta);                           \
-                    for (u &= lanes(k, end); u; u &= u - 1)                             \
-                        name##_one(fa, fr, d, k + __builtin_ctz(u), 1, m);              \
-                }                                                                       \
-            } else {                                                                    \
-                for (; k < end && m->top < bmax; k++)                                   \
-                    name##_one(fa, fr, d, k, 0, m);                                     \
+            for (; simd && k < end && m->top < bmax; k += 8) {                          \
+                int valid = fr->n - k < 8 ? (int)(fr->n - k) : 8;                       \
+                unsigned u = vlr_scan8_min(&sc, k, valid, (float)(m->seen - fa->delta),  \
+                                           (float)fa->delta);                           \
+                for (u &= lanes(k, end); u; u &= u - 1)                                 \
+                    name##_one(fa, fr, d, k + __builtin_ctz(u), 1, m);                  \
             }                                                                           \
+            for (; !simd && k < end && m->top < bmax; k++)                              \
+                name##_one(fa, fr, d, k, 0, m);                                         \
             k = end;                                                                    \
             walk_step(&w, f);                                                           \
         }                                                                               \
@@ -1083,7 +1077,7 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
     fmip m = {0, 0, fa->vstart, -1};
     double fv[VLS_NFIELDS];
     long k;
-    if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(fa, &fr, &k))
+    if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(fa, r->d, &fr, &k))
         return 0;
     if (f->u8)
         (f->nn ? mip_u8_nn : mip_u8)(fa, &fr, f->u8, k, &m);

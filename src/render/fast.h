@@ -50,12 +50,12 @@ typedef struct vlr_scan {
  * known by where it crosses the plane x[m] = 0 of voxel space (m: the
  * axis xd leans along most), u = x[a] - ra x[m], v = x[b] - rb x[m],
  * whatever point x of it is taken.  A grid over (u, v) keeps per cell
- * the range of x[m] within which the lines through the cell meet a block
- * that is not transparent (lo > hi: none).  Samples outside it lie in
- * transparent blocks and are skipped, as the walk would skip them. */
+ * the range of x[m] within which the lines through the cell meet a unit
+ * that is not empty (lo > hi: none; the units are fast.c's).  Samples
+ * outside it lie in empty units and are skipped, as the walk and the
+ * cell test would skip them. */
 typedef struct vlr_vmap {
-    double d[3];                  /* the view's direction, world */
-    double xd[3];                 /* the sample step it serves (fray_init's, bit for bit) */
+    double d[3];                  /* the view's direction, world: its rays' */
     int m, a, b;
     double ra, rb;
     double u0, v0, h, inv_h;      /* the grid's first corner, its cells' side (voxels) */

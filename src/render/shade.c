@@ -37,7 +37,7 @@ void vlr_shade_ambient(const vlr_ctx *c, const vlr_obj *ob, const double f[VLS_N
 {
     int lit = ob->toggles & VL_RECEIVELIGHT;
     for (int i = 0; i < 3; i++)
-        out[i] = vlr_clamp01(lit ? f[4] * c->ia[i] * f[1 + i] : f[1 + i]);
+        out[i] = vlr_clamp01(lit ? vlr_ambient(c, f, i) : f[1 + i]);
 }
 
 /* The light terms of one light at x for unit normal N (sum into out). */
@@ -76,7 +76,7 @@ void vlr_shade(vlr_worker *w, const vlr_obj *ob, const vlp_sample *s, const doub
             out[i] = s->f[1 + i];
     } else {
         for (int i = 0; i < 3; i++)
-            out[i] = s->f[4] * cx->ia[i] * s->f[1 + i];
+            out[i] = vlr_ambient(cx, s->f, i);
         if (has_n) {
             double V[3] = {-d[0], -d[1], -d[2]};
             for (int l = 0; l < cx->n_lights; l++)

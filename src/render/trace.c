@@ -134,8 +134,6 @@ static void composite(path *p, const float c[3], float alpha)
 
 static void absorb(path *p, float alpha) { p->a += (1 - p->a) * alpha; }
 
-/* Opacity o of a sample clamped to [0,1], NaN -> 0. */
-static double opacity(double o) { return o > 0 ? (o < 1 ? o : 1) : 0; }
 
 /* ---- streams ---------------------------------------------------------------- */
 
@@ -167,8 +165,7 @@ static int open_streams(path *p, vlr_stream *st)
         vlr_stream *s = &st[n];
         if (!(ob->toggles & p->mask) || j == p->skip || (ob->type == VL_DSR && ob->n_surf == 0))
             continue;   /* API.md semantics 7: DSR without surfaces draws nothing */
-        if (vlr_fast_misses(ob, &p->r) ||
-            !vlr_clip(ob->o, &p->r, &s->t0, &s->t1, &s->fin, &s->fout))
+        if (!vlr_clip(ob->o, &p->r, &s->t0, &s->t1, &s->fin, &s->fout))
             continue;
         s->ob = ob;
         s->i = 0;
@@ -321,7 +318,7 @@ static int exit_medium(path *p, const vlr_stream *s)
 
 static void dvr(path *p, const vlr_obj *ob, vlp_sample *smp, int had, const double x[3])
 {
-    double o = opacity(smp->f[0]);
+    double o = vlr_opacity(smp->f[0]);
     if (o == 0)
         return;
     float alpha = (float)(ob->expo == 1 ? o : 1 - pow(1 - o, ob->expo));
@@ -387,7 +384,7 @@ static void surface(path *p, const vlr_obj *ob, double t)
     vl_v3_madd(x, p->r.o, p->r.d, t);
     if (!vlp_eval_world(&s, ob->o, x, VL_O))
         return;
-    double o = opacity(s.f[0]);
+    double o = vlr_opacity(s.f[0]);
     if (o == 0)
         return;
     if (p->shadow) {
@@ -434,7 +431,7 @@ static void mip_scan(path *p, vlr_stream *s)
         s->fast_pick = vlr_fast_mip(p->w->c, ob, &p->r, s->t0, s->t1, &best, &tbest, s->col);
         s->state = s->fast_pick ? ST_MIP_PICK : ST_DONE;
         s->t = tbest;
-        s->pick = (float)opacity(best);
+        s->pick = (float)vlr_opacity(best);
         return;
     }
     for (s->i = 0; next_sample(s); s->i++) {
@@ -449,7 +446,7 @@ static void mip_scan(path *p, vlr_stream *s)
     if (best > 0) {
         s->state = ST_MIP_PICK;
         s->t = tbest;
-        s->pick = (float)opacity(best);
+        s->pick = (float)vlr_opacity(best);
     } else {
         s->state = ST_DONE;
     }

@@ -110,6 +110,9 @@ void vlr_camera_init(vlr_cam *cam, const vls_scene *s, const vlr_obj *objs, int 
 /* The primary ray through image point (px, py), pixel units from the top
  * left corner of the image (pixel (i,j)'s centre is (i + .5, j + .5)). */
 void vlr_camera_ray(const vlr_cam *cam, double px, double py, vlr_ray *r);
+/* The window point p of image point (px, py): where the ray through it
+ * crosses the view window (an orthographic view's rays are p + t d). */
+void vlr_camera_window(const vlr_cam *cam, double px, double py, double p[3]);
 /* An orthographic view's image rectangle r (pixel units: x0, x1, y0,
  * y1) outside which no ray meets the box lo .. hi: the corners'
  * projections, a pixel to spare; the whole plane when it cannot tell. */
@@ -148,10 +151,6 @@ void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob);
 /* What c's camera adds to ob->fast (its camera made; nothing when it has
  * none, or memory runs out: the image is the same). */
 void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob);
-/* Whether ray r is one of the view's and its map says the ray meets
- * nothing visible of object ob (which may take the general loop on it:
- * beside other objects).  0 when it cannot tell. */
-int vlr_fast_misses(const vlr_obj *ob, const vlr_ray *r);
 /* Whether ob's view map says that the view's rays through the image
  * rectangle x0 .. x1 x y0 .. y1 (pixel units) meet nothing visible of
  * it; 0 when it cannot tell (no map). */
@@ -172,6 +171,15 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
 /* The terms of API.md semantics 6 that shade.c and the fast path share. */
 
 static inline float vlr_clamp01(double v) { return v > 0 ? (v < 1 ? (float)v : 1.0f) : 0.0f; }
+
+/* A sample's opacity clamped to [0, 1], NaN -> 0. */
+static inline double vlr_opacity(double o) { return o > 0 ? (o < 1 ? o : 1) : 0; }
+
+/* The ambient term ka Ia C of fields f, component i. */
+static inline double vlr_ambient(const vlr_ctx *c, const double f[VLS_NFIELDS], int i)
+{
+    return f[4] * c->ia[i] * f[1 + i];
+}
 
 /* x^e: repeated squaring for a small whole e (the common exponents), else pow. */
 static inline double vlr_power(double x, double e)
