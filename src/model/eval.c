@@ -88,28 +88,18 @@ static void sample_init(vlp_sample *s, const vls_object *o)
  * (the region is then the boundary box), so it is not run. */
 static int locate(vlp_sample *s, const vls_object *o, const double x[3], int raw)
 {
-    const double(*m)[4] = o->inv.m;
     sample_init(s, o);
     s->raw = raw;
     vl_v3_copy(s->x, x);
-    for (int i = 0; i < 3; i++)   /* vl_mat_point, inline: the hottest line of a sample */
+    const double(*m)[4] = o->inv.m;
+    for (int i = 0; i < 3; i++)   /* vl_mat_point less its copy (x is not q): the hottest line */
         s->q[i] = m[i][0] * x[0] + m[i][1] * x[1] + m[i][2] * x[2] + m[i][3];
-    if (raw) {
-        vl_v3_copy(s->p, s->q);
+    vl_v3_copy(s->p, s->q);
+    if (raw || (inside(s->q, o->dlo, o->dhi) &&
+                ((!o->n_ffd && !o->n_stf) || deform(o, s->q, s->p, s))))
         return 1;
-    }
-    if (!o->n_ffd && !o->n_stf) {
-        vl_v3_copy(s->p, s->q);
-        if (inside(s->q, o->dlo, o->dhi))
-            return 1;
-        s->empty = 1;
-        return 0;
-    }
-    if (!inside(s->q, o->dlo, o->dhi) || !deform(o, s->q, s->p, s)) {
-        s->empty = 1;
-        return 0;
-    }
-    return 1;
+    s->empty = 1;
+    return 0;
 }
 
 static void run_plan(vlp_sample *s, int end, const vlp_plan_bits *plan)
@@ -363,18 +353,14 @@ const vlp_child *vlp_child_eval(vlp_sample *s, int i, int need)
 int vlp_project(vlp_sample *s, double p[3])
 {
     const vls_object *o = s->obj;
-    double dir[3], t1 = 0;
+    double dir[3];
     int need = 0;
     vl_v3_scale(dir, s->n, -1);
     if (vl_v3_normalize(dir) == 0 || o->n_surf == 0)
         return 0;
     for (int i = 0; i < o->n_surf; i++)
         need |= 1 << o->surf[i].field;
-    /* how far the march may go: across the object's world box */
-    for (int a = 0; a < 3; a++)
-        t1 += (o->hi[a] - o->lo[a]) * (o->hi[a] - o->lo[a]);
-    t1 = sqrt(t1);
-    double h = vls_march_step(o);
+    double t1 = vls_diagonal(o), h = vls_march_step(o);   /* across the world box */
     if (!isfinite(t1) || !isfinite(h))
         return 0;   /* an unbounded box: no march across it ends */
     double prev[VLS_NFIELDS], x[3];

@@ -32,11 +32,10 @@ typedef struct vlp_prefix {
 } vlp_prefix;
 
 typedef struct vlp_analysis {
-    vlp_plan_bits first;              /* for VL_O */
-    vlp_plan_bits rest;               /* for every field and the normal */
-    int cont;                         /* rest may continue from first's state */
     /* the plans the renderer asks for at every sample, as op lists, so a
-     * sample neither plans nor scans the whole program */
+     * sample neither plans nor scans the whole program: `first` for VL_O,
+     * `rest` for every field and the normal */
+    int cont;                         /* rest may continue from first's state */
     vlp_oplist first_ops;             /* first */
     vlp_oplist more_ops;              /* rest less first (with cont) */
     int n_prefix;

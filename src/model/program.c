@@ -83,8 +83,10 @@ static int plan_list(const vlp_plan_bits *p, int end, int *list)
     return n;
 }
 
-/* The op lists of an's plans (memory in an->store); 0 when memory runs out. */
-static int make_lists(const vls_object *o, vlp_analysis *an)
+/* The op lists of plans first and rest (memory in an->store); 0 when
+ * memory runs out. */
+static int make_lists(const vls_object *o, const vlp_plan_bits *first,
+                      const vlp_plan_bits *rest, vlp_analysis *an)
 {
     size_t room = 2 * (size_t)o->n_ops;
     for (int i = 0; i < o->n_ops; i++)
@@ -97,11 +99,11 @@ static int make_lists(const vls_object *o, vlp_analysis *an)
     if (!an->store || !an->prefix)
         return 0;
     int *at = an->store;
-    an->first_ops = (vlp_oplist){plan_list(&an->first, o->n_ops, at), at};
+    an->first_ops = (vlp_oplist){plan_list(first, o->n_ops, at), at};
     at += an->first_ops.n;
     int n = 0;
     for (int i = 0; i < o->n_ops; i++)
-        if (vlp_plan_has(&an->rest, i) && !vlp_plan_has(&an->first, i))
+        if (vlp_plan_has(rest, i) && !vlp_plan_has(first, i))
             at[n++] = i;
     an->more_ops = (vlp_oplist){n, at};
     at += n;
@@ -123,18 +125,19 @@ int vlp_analyse(vls_object *o)
     vlp_analysis *an = vl_calloc(1, sizeof *an);
     if (!an)
         return 0;
-    vlp_plan(o, o->n_ops, VL_O, &an->first);
-    vlp_plan(o, o->n_ops, VLS_ALLFIELDS | VLS_NORMAL, &an->rest);
-    an->cont = !an->first.all && !an->rest.all;
+    vlp_plan_bits first, rest;
+    vlp_plan(o, o->n_ops, VL_O, &first);
+    vlp_plan(o, o->n_ops, VLS_ALLFIELDS | VLS_NORMAL, &rest);
+    an->cont = !first.all && !rest.all;
     for (int j = 0; j < o->n_ops && an->cont; j++) {
-        if (!vlp_plan_has(&an->rest, j) || vlp_plan_has(&an->first, j))
+        if (!vlp_plan_has(&rest, j) || vlp_plan_has(&first, j))
             continue;
         int touched = vlp_op_reads(&o->ops[j]) | vlp_op_writes(&o->ops[j]);
         for (int i = j + 1; i < o->n_ops; i++)
-            if (vlp_plan_has(&an->first, i) && (vlp_op_writes(&o->ops[i]) & touched))
+            if (vlp_plan_has(&first, i) && (vlp_op_writes(&o->ops[i]) & touched))
                 an->cont = 0;
     }
-    if (!make_lists(o, an)) {
+    if (!make_lists(o, &first, &rest, an)) {
         vlp_analysis_free(an);
         return 0;
     }

@@ -242,12 +242,17 @@ static int place_object(vls_object *o, const vl_mat4 *outer)
     return 1;
 }
 
-double vls_march_step(const vls_object *o)
+double vls_diagonal(const vls_object *o)
 {
     double d2 = 0;
     for (int a = 0; a < 3; a++)
         d2 += (o->hi[a] - o->lo[a]) * (o->hi[a] - o->lo[a]);
-    double longest = sqrt(d2) / VLS_MAX_SAMPLES, step = o->set.step;
+    return sqrt(d2);
+}
+
+double vls_march_step(const vls_object *o)
+{
+    double longest = vls_diagonal(o) / VLS_MAX_SAMPLES, step = o->set.step;
     return longest > step ? longest : step;
 }
 

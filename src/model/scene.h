@@ -158,5 +158,7 @@ int vls_prepare(vls_scene *s);
  * Infinite for an infinite box: no samples. */
 #define VLS_MAX_SAMPLES (1 << 20)
 double vls_march_step(const vls_object *o);
+/* The length of the diagonal of o's world box (vls_prepare). */
+double vls_diagonal(const vls_object *o);
 
 #endif

@@ -83,21 +83,6 @@ int vl_mat_invert(vl_mat4 *r, const vl_mat4 *a)
     return 1;
 }
 
-void vl_mat_point(double r[3], const vl_mat4 *a, const double p[3])
-{
-    double t[3];
-    for (int i = 0; i < 3; i++)
-        t[i] = a->m[i][0] * p[0] + a->m[i][1] * p[1] + a->m[i][2] * p[2] + a->m[i][3];
-    vl_v3_copy(r, t);
-}
-
-void vl_mat_dir(double r[3], const vl_mat4 *a, const double d[3])
-{
-    double t[3];
-    for (int i = 0; i < 3; i++)
-        t[i] = a->m[i][0] * d[0] + a->m[i][1] * d[1] + a->m[i][2] * d[2];
-    vl_v3_copy(r, t);
-}
 
 void vl_mat_dir_t(double r[3], const vl_mat4 *a, const double d[3])
 {

@@ -50,8 +50,22 @@ typedef struct vl_mat4 { double m[4][4]; } vl_mat4;
 void vl_mat_identity(vl_mat4 *r);
 void vl_mat_mul(vl_mat4 *r, const vl_mat4 *a, const vl_mat4 *b); /* r = a b */
 int vl_mat_invert(vl_mat4 *r, const vl_mat4 *a);                 /* 0: singular */
-void vl_mat_point(double r[3], const vl_mat4 *a, const double p[3]);
-void vl_mat_dir(double r[3], const vl_mat4 *a, const double d[3]);
+/* a p and a d (no translation); r may be p or d.  Inline: every sample
+ * of the general evaluator and every ray's clip take them. */
+static inline void vl_mat_point(double r[3], const vl_mat4 *a, const double p[3])
+{
+    double t[3];
+    for (int i = 0; i < 3; i++)
+        t[i] = a->m[i][0] * p[0] + a->m[i][1] * p[1] + a->m[i][2] * p[2] + a->m[i][3];
+    vl_v3_copy(r, t);
+}
+static inline void vl_mat_dir(double r[3], const vl_mat4 *a, const double d[3])
+{
+    double t[3];
+    for (int i = 0; i < 3; i++)
+        t[i] = a->m[i][0] * d[0] + a->m[i][1] * d[1] + a->m[i][2] * d[2];
+    vl_v3_copy(r, t);
+}
 /* r = transpose of the upper 3x3 of a, applied to d (normals through M^-1) */
 void vl_mat_dir_t(double r[3], const vl_mat4 *a, const double d[3]);
 void vl_mat_scale(vl_mat4 *r, double x, double y, double z);
