@@ -437,6 +437,19 @@ static void drop(share *s, slave_t *l, const char *why)
         fprintf(stderr, "vlib: ERR_PVM: slave %d (pid %d) %s; its work is done here\n", l->rank, l->pid, why);
 }
 
+/* Tell l that job seq has no more units for it; a slave that does not
+ * take it is dropped (in a job, s: its units are done here) or, with s
+ * NULL (the final vlEnd), just no longer waited for. */
+static void say_done(share *s, slave_t *l, int seq)
+{
+    int msg[4] = {seq, -1, 0, 0};
+    const char *why = tell(l, msg, T_DONE);
+    if (why && s)
+        drop(s, l, why);
+    else if (why)
+        l->alive = 0;
+}
+
 static void give(share *s, slave_t *l, int count)
 {
     for (int i = 0; i < count && l->alive && !l->told; i++) {
@@ -464,12 +477,7 @@ static void answer_early(share *s, slave_t *l)
     if (s && l->early_seq == s->seq && l->early_sig == signature(s->w)) {
         give(s, l, l->early);
     } else {
-        int msg[4] = {l->early_seq, -1, 0, 0};
-        const char *why = tell(l, msg, T_DONE);
-        if (why && s)
-            drop(s, l, why);
-        else if (why)
-            l->alive = 0;
+        say_done(s, l, l->early_seq);
     }
     l->early_seq = 0;
 }
@@ -500,11 +508,7 @@ static int serve(share *s, slave_t *l)
             l->early_seq = head[0];
             l->early_sig = head[2];
         } else if (head[0] != s->seq || head[2] != signature(s->w)) {
-            /* catching up (that job is over), or not this job */
-            int msg[4] = {head[0], -1, 0, 0};
-            const char *why = tell(l, msg, T_DONE);
-            if (why)
-                drop(s, l, why);
+            say_done(s, l, head[0]);   /* catching up (that job is over), or not this job */
         } else {
             give(s, l, head[1]);
         }
@@ -594,12 +598,8 @@ vlenum vlt_share(const vlt_work *w, char why[VLI_WHY])
     }
     /* every slave leaves the job: those still waiting are told so */
     for (int i = 0; i < g.n_links; i++)
-        if (g.links[i].alive && !g.links[i].told) {
-            int msg[4] = {seq, -1, 0, 0};
-            const char *lost = tell(&g.links[i], msg, T_DONE);
-            if (lost)
-                drop(&s, &g.links[i], lost);
-        }
+        if (g.links[i].alive && !g.links[i].told)
+            say_done(&s, &g.links[i], seq);
     vl_free(s.redo);
     vl_free(s.finished);
     if (err == ERR_OK && s.failed) {
@@ -648,8 +648,7 @@ void vlt_finish(void)
                 if (st.MPI_TAG == T_BYE) {
                     l->alive = 0;
                 } else if (st.MPI_TAG == T_REQ) {
-                    int done[4] = {msg[0], -1, 0, 0};
-                    l->alive = !tell(l, done, T_DONE);
+                    say_done(NULL, l, msg[0]);
                 }
             }
             if (waiting)
