@@ -159,21 +159,20 @@ static char *folder_of(const char *path)
 static vlenum read_gzip(FILE *data, long skip, const nrrd_layout *l, vlenum order,
                         vld_store **out, char why[VLI_WHY])
 {
-    size_t bytes;
-    vlenum e = vli_raw_bytes(l->dim, l->k, l->type, &bytes, why);
+    vld_store *s;
+    gzFile z;
+    vlenum e = vli_raw_new(l->dim, l->k, l->type, &s, why);
     if (e != ERR_OK)
         return e;
     if (skip < 0)
-        return vli_fail(why, ERR_FILEERROR, "NRRD byte skip %ld with gzip data", skip);
-    gzFile z;
-    if ((e = vli_gz_open(data, ftello(data), &z)) != ERR_OK)
-        return e == ERR_FILEERROR ? vli_fail(why, e, "cannot find the NRRD data") : e;
-    vld_store *s;
-    if ((e = vld_store_new(&s, l->dim, l->k, l->type)) != ERR_OK) {
-        gzclose(z);
-        return e;                       /* memory: vli_raw_bytes took the dimensions */
+        e = vli_fail(why, ERR_FILEERROR, "NRRD byte skip %ld with gzip data", skip);
+    else if ((e = vli_gz_open(data, ftello(data), &z)) == ERR_FILEERROR)
+        vli_fail(why, e, "cannot find the NRRD data");
+    if (e != ERR_OK) {
+        vld_store_release(s);
+        return e;
     }
-    size_t done = 0;
+    size_t bytes = s->bytes, done = 0;
     int bad = skip > 0 && gzseek(z, skip, SEEK_CUR) < 0;
     while (!bad && done < bytes) {
         size_t n = bytes - done < NRRD_CHUNK ? bytes - done : NRRD_CHUNK;
