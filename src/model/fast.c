@@ -39,12 +39,15 @@
  * intervals of v where the opacity is <= 0; for DVR each cell has a bit,
  * set when its eight voxels' values all lie in one gap, so that no sample
  * in it is visible (a trilinear value lies between its corners', in
- * floating point too, rounding being monotone).
+ * floating point too, rounding being monotone); the fine grid marks each
+ * 2^3 cells with one that is not, which the renderer's view map projects.
+ * For MIP, whether the opacity rises over the data's values (rises())
+ * tells the renderer's scan whether a lower value may tie.
  *
  * Memory: the copy (at most VLP_FAST_MAX_BYTES), the cell bits (one per
- * cell) and the block tables; a larger dataset, like a failed
- * allocation, leaves the object to the general evaluator, which gives the
- * same image.
+ * cell), the fine grid (a byte per 8 cells) and the block tables; a
+ * larger dataset, like a failed allocation, leaves the object to the
+ * general evaluator, whose image is the same within 1/255.
  */
 #include <math.h>
 #include <stdlib.h>

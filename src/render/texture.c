@@ -27,7 +27,8 @@
  * once for each, so the jobs stay in step; the parent writes the file.
  * Each map is made whatever became of the image and the maps before it
  * (the first failure is reported); a process without memory for a map
- * shares no rows of it (its job's signature then differs: parallel.h).
+ * counts its job without taking part (vlt_skip), as render.c does for the
+ * image.
  */
 #include <math.h>
 #include <stdint.h>
@@ -146,10 +147,6 @@ static vlenum tex_rows(void *ctx, int first, int count, char why[VLI_WHY])
 {
     const tex_job *j = ctx;
     vlr_job band = {j->c, 0, first, j->rt->w, first + count, tex_tile, ctx, "texture"};
-    if (!j->px) {
-        snprintf(why, VLI_WHY, "no memory for a %d x %d texture", j->rt->w, j->rt->h);
-        return ERR_INSUFFICIENTMEMORY;
-    }
     vlenum e = vlr_run(&band);
     if (e != ERR_OK)
         snprintf(why, VLI_WHY, "no memory for the render workers");
@@ -166,11 +163,13 @@ static void one_map(const vlr_ctx *c, const vls_object *o, const vls_rtex *rt, v
     char msg[VLI_WHY] = "";
     if (vl_mul_size(row, (size_t)rt->h, &n))
         tj.px = vl_malloc(n);
-    vlt_work wk = {tj.px ? rt->h : 0, 0, row, tex_rows, tj.px, &tj};
-    vlenum e = vlt_share(&wk, msg);
+    vlenum e = ERR_INSUFFICIENTMEMORY;
     if (!tj.px) {
+        vlt_skip(1);
         snprintf(msg, sizeof msg, "no memory for a %d x %d texture", rt->w, rt->h);
-        e = ERR_INSUFFICIENTMEMORY;
+    } else {
+        vlt_work wk = {rt->h, 0, row, tex_rows, tj.px, &tj};
+        e = vlt_share(&wk, msg);
     }
     if ((e == ERR_OK || e == ERR_PVM) && vlt_is_parent()) {
         char wwhy[VLI_WHY] = "";

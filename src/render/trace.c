@@ -134,7 +134,6 @@ static void composite(path *p, const float c[3], float alpha)
 
 static void absorb(path *p, float alpha) { p->a += (1 - p->a) * alpha; }
 
-
 /* ---- streams ---------------------------------------------------------------- */
 
 /* Put stream s on its sample s->i: s->t, 0 when that lies past the end.
