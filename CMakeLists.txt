@@ -53,6 +53,21 @@ if(VLIB_FUZZ)
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined
                    $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,SHARED_LIBRARY>:-shared-libasan>)
+endif()
+# stb compiled in (fuzz/stb.c), instrumented like the rest, for the fuzz
+# targets and the fuzz regression test (tests/fault), when its headers are
+# there (VFZ_STB: its objects, else empty); built only for them
+find_path(VFZ_STB_INCLUDE stb/stb_image.h)
+set(VFZ_STB "")
+if(VFZ_STB_INCLUDE)
+  add_library(vfz_stb OBJECT EXCLUDE_FROM_ALL fuzz/stb.c)
+  # stb_image_write shifts signed ints left past their range (a JPEG's
+  # bit buffer): undefined, harmless with gcc and clang; not what we hunt
+  target_compile_options(vfz_stb PRIVATE -w -fno-sanitize=shift-base)
+  target_include_directories(vfz_stb PRIVATE ${VFZ_STB_INCLUDE})
+  set(VFZ_STB $<TARGET_OBJECTS:vfz_stb>)
+endif()
+if(VLIB_FUZZ)
   enable_testing()
   add_subdirectory(fuzz)
 endif()

@@ -83,23 +83,30 @@ deps-fuzz: deps
 deps-valgrind: deps
 	$(call need_debs,$(DEBS_VALGRIND))
 
+# configured on first use, as $(BUILD) is
+$(ASAN_BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(ASAN_BUILD) -DVLIB_ASAN=ON $(SAN_CMAKE)
+
+$(TSAN_BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(TSAN_BUILD) -DVLIB_TSAN=ON $(SAN_CMAKE)
+
+$(FUZZ_BUILD)/CMakeCache.txt: | deps-fuzz
+	cmake -S . -B $(FUZZ_BUILD) $(FUZZ_CMAKE)
+
 # Not under ASan: the install test (its consumers are built without the
 # sanitizer and cannot link an instrumented libvlib); and the MPI tests run
 # without the leak checker: Open MPI's memory at exit belongs to plugins it
 # has unloaded, which no suppression can name.
-check-asan: deps-check
-	@[ -f $(ASAN_BUILD)/CMakeCache.txt ] || cmake -S . -B $(ASAN_BUILD) -DVLIB_ASAN=ON $(SAN_CMAKE)
+check-asan: deps-check $(ASAN_BUILD)/CMakeCache.txt
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -LE '^(install|mpi)$$'
 	cd $(ASAN_BUILD) && $(SAN_ENV) ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j $(JOBS) -L '^mpi$$'
 
-check-tsan: deps
-	@[ -f $(TSAN_BUILD)/CMakeCache.txt ] || cmake -S . -B $(TSAN_BUILD) -DVLIB_TSAN=ON $(SAN_CMAKE)
+check-tsan: deps $(TSAN_BUILD)/CMakeCache.txt
 	cmake --build $(TSAN_BUILD) -j $(JOBS) --target $(RENDER_TESTS)
 	cd $(TSAN_BUILD) && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -L render -j $(JOBS)
 
-fuzz-build: deps-fuzz
-	@[ -f $(FUZZ_BUILD)/CMakeCache.txt ] || cmake -S . -B $(FUZZ_BUILD) $(FUZZ_CMAKE)
+fuzz-build: deps-fuzz $(FUZZ_BUILD)/CMakeCache.txt
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)
 
 check-fuzz: fuzz-build

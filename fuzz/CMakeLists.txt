@@ -8,28 +8,13 @@
 # The seed corpora are made by fuzz_seeds when the build runs (seeds/).
 # ctest runs each target for a few seconds (label fuzz, fuzz/run.sh);
 # `make fuzz` runs them for FUZZ_SECONDS each.
-set(VFZ_SAN -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-
-# stb compiled in, instrumented (stb.c), when its headers are there
-find_path(VFZ_STB_INCLUDE stb/stb_image.h)
-set(VFZ_STB "")
-if(VFZ_STB_INCLUDE)
-  add_library(vfz_stb OBJECT stb.c)
-  # stb_image_write shifts signed ints left past their range (a JPEG's
-  # bit buffer): undefined, harmless with gcc and clang; not what we hunt
-  target_compile_options(vfz_stb PRIVATE -w -fno-sanitize=shift-base)
-  target_include_directories(vfz_stb PRIVATE ${VFZ_STB_INCLUDE})
-  set(VFZ_STB $<TARGET_OBJECTS:vfz_stb>)
-endif()
-
 add_library(vfz_common STATIC common.c load.c api.c seeds.c)
 target_compile_options(vfz_common PRIVATE ${VLIB_WARNINGS})
 # keep valid but slow arguments small (fuzz/api.c, "costs")
 target_compile_definitions(vfz_common PRIVATE _POSIX_C_SOURCE=200809L VFZ_CHEAP=1)
 target_link_libraries(vfz_common PUBLIC vlib_internal)
-if(VFZ_STB_INCLUDE)
-  target_compile_definitions(vfz_common PRIVATE VLIB_HAVE_STB=1)
-endif()
+# tests/place.h: the block-stack probe, shared with the fault tests
+target_include_directories(vfz_common PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 add_executable(fuzz_seeds seedgen.c)
 target_compile_options(fuzz_seeds PRIVATE ${VLIB_WARNINGS})

@@ -33,6 +33,7 @@
 
 #include "api_ops.h"
 #include "fuzz.h"
+#include "place.h"
 #include "util/util.h"
 #include "vlu.h"
 
@@ -45,16 +46,27 @@ typedef struct reader {
 
 static unsigned u8(reader *r) { return r->at < r->n ? r->p[r->at++] : 0; }
 
-static const double flt_table[VFZ_NFLT] = {
+/* The choosers' tables (api_ops.h): the byte code, so the order stays. */
+const double vfz_flt[VFZ_NFLT] = {
     0, 1, -1, .5, NAN, INFINITY, -INFINITY, 1e300, 1e-300, DBL_MAX, -0.0, 2,
     10, 100, .25, .75, -100, 1e17, 4.9e-324, 1.5, -.5, 3, .1, 1e9,
 };
+const double vfz_mflt[VFZ_NMFLT] = {1, 2, 4, 8, .5, .25, 16, 3, -4, .1, 0, -1, NAN, INFINITY, 1e-300, 1.5};
+const int vfz_size[VFZ_NSIZE] = {0, -1, 1, 2, 3, 4, 5, 65537, INT_MAX, INT_MIN};
+const int vfz_fields[VFZ_NFIELDS] = {VL_O, VL_R, VL_G, VL_B, VL_KA, VL_KD, VL_KS, VL_N, VL_RFR, VL_F,
+                                     VL_O | VL_R | VL_G | VL_B, 0x3ff, 0, 0x400, -1,
+                                     VL_R | VL_G | VL_B | VL_KA | VL_KD | VL_KS | VL_N};
+const char *const vfz_out[VFZ_NOUT] = {"out.ppm", "out.pgm", "out.png", "out.bmp", "out.tga", "out.jpg",
+                                       NULL, "", "nosuch/out.ppm", "adir", "out", "out.vox.vlb",
+                                       "out.pfm"};
+const char *const vfz_in[VFZ_NIN] = {"v222.vlb", "f333.vlb", "c2.vlb", "g.pgm", "c.ppm", "i.png",
+                                     NULL, "missing.vlb", "adir", "empty", "out.vox.vlb", "out.pgm"};
 
 static double flt(reader *r)
 {
     unsigned b = u8(r);
     if (b < VFZ_NFLT)
-        return flt_table[b];
+        return vfz_flt[b];
     if (b == VFZ_RAW) {
         unsigned char raw[8];
         for (int i = 0; i < 8; i++)
@@ -66,11 +78,7 @@ static double flt(reader *r)
     return (double)(b - VFZ_NFLT - 1) / 8 - 4;
 }
 
-static double mflt(reader *r)
-{
-    static const double t[16] = {1, 2, 4, 8, .5, .25, 16, 3, -4, .1, 0, -1, NAN, INFINITY, 1e-300, 1.5};
-    return t[u8(r) % 16];
-}
+static double mflt(reader *r) { return vfz_mflt[u8(r) % VFZ_NMFLT]; }
 
 static int id(reader *r)
 {
@@ -78,19 +86,9 @@ static int id(reader *r)
     return b < 6 ? (int)b : b == 6 ? INT_MAX - 1 : INT_MAX;
 }
 
-static int size(reader *r)
-{
-    static const int t[10] = {0, -1, 1, 2, 3, 4, 5, 65537, INT_MAX, INT_MIN};
-    return t[u8(r) % 10];
-}
+static int size(reader *r) { return vfz_size[u8(r) % VFZ_NSIZE]; }
 
-static int fields(reader *r)
-{
-    static const int t[16] = {VL_O, VL_R, VL_G, VL_B, VL_KA, VL_KD, VL_KS, VL_N, VL_RFR, VL_F,
-                              VL_O | VL_R | VL_G | VL_B, 0x3ff, 0, 0x400, -1,
-                              VL_R | VL_G | VL_B | VL_KA | VL_KD | VL_KS | VL_N};
-    return t[u8(r) % 16];
-}
+static int fields(reader *r) { return vfz_fields[u8(r) % VFZ_NFIELDS]; }
 
 static vlenum enm(reader *r)
 {
@@ -100,42 +98,12 @@ static vlenum enm(reader *r)
 
 static vlbool bln(reader *r) { return (vlbool)u8(r); }
 
-static const char *out_name(reader *r)
-{
-    switch (u8(r) % 13) {
-    case 0: return vfz_path("out.ppm");
-    case 1: return vfz_path("out.pgm");
-    case 2: return vfz_path("out.png");
-    case 3: return vfz_path("out.bmp");
-    case 4: return vfz_path("out.tga");
-    case 5: return vfz_path("out.jpg");
-    case 6: return NULL;
-    case 7: return "";
-    case 8: return vfz_path("nosuch/out.ppm");
-    case 9: return vfz_path("adir");
-    case 10: return vfz_path("out");
-    case 11: return vfz_path("out.vox.vlb");
-    default: return vfz_path("out.pfm");
-    }
-}
+/* A name of vfz_out or vfz_in: in the scratch folder; NULL and "" as they are. */
+static const char *scratch_name(const char *name) { return name && name[0] ? vfz_path(name) : name; }
 
-static const char *in_name(reader *r)
-{
-    switch (u8(r) % 12) {
-    case 0: return vfz_path("v222.vlb");
-    case 1: return vfz_path("f333.vlb");
-    case 2: return vfz_path("c2.vlb");
-    case 3: return vfz_path("g.pgm");
-    case 4: return vfz_path("c.ppm");
-    case 5: return vfz_path("i.png");
-    case 6: return NULL;
-    case 7: return vfz_path("missing.vlb");
-    case 8: return vfz_path("adir");
-    case 9: return vfz_path("empty");
-    case 10: return vfz_path("out.vox.vlb");
-    default: return vfz_path("out.pgm");
-    }
-}
+static const char *out_name(reader *r) { return scratch_name(vfz_out[u8(r) % VFZ_NOUT]); }
+
+static const char *in_name(reader *r) { return scratch_name(vfz_in[u8(r) % VFZ_NIN]); }
 
 /* ---- costs ---------------------------------------------------------------
  * Valid programs that are merely slow would stall a fuzzing run: a step
@@ -486,25 +454,6 @@ static int depth;
 
 static int place_bit(void) { return depth < 0 ? 0 : depth == 0 ? P_TOP : depth == 1 ? P_SCENE : P_OBJECT; }
 
-/* What the library shows: 0 top, 1 scene, 2 object, 3 child, -1 not live
- * (then none of the probes touches the flag). */
-static int observe(void)
-{
-    vlScale(0, 1, 1);                                /* scope 3 */
-    vlenum a = vlError();
-    vlRayDepth(-1);                                  /* scope 2 */
-    vlenum b = vlError();
-    vlParallel(NULL, NULL, 0, NULL, 0, 1);           /* scope 1 */
-    vlenum c = vlError();
-    if (a == b && b == c)
-        return -1;
-    if (a == ERR_BADPARAMS) {
-        vlSurface(0, 0);                             /* a child: ERR_OUTSIDESCOPE first */
-        return vlError() == ERR_OUTSIDESCOPE ? 3 : 2;
-    }
-    return b == ERR_BADPARAMS ? 1 : c == ERR_BADPARAMS ? 0 : -2;
-}
-
 static vlenum cmd_err;                  /* the command's flag, before a probe */
 static int probed;
 
@@ -512,7 +461,7 @@ static void probe(const char *after)
 {
     cmd_err = vlError();
     probed = 1;
-    int seen = observe(), want = depth > 3 ? 3 : depth;
+    int seen = vlt_place(), want = depth > 3 ? 3 : depth;
     if (seen != want)
         vfz_fail("after %s the block stack is at %d, the model says %d (depth %d)", after, seen, want,
                  depth);
@@ -989,10 +938,12 @@ static void step_traced(reader *r)
 int vfz_api(const uint8_t *data, size_t n)
 {
     vfz_init();
-    static const char *const outputs[] = {"out.ppm", "out.pgm", "out.png", "out.bmp", "out.tga",
-                                          "out.jpg", "out", "out.vox.vlb", "out.pfm", "cb.ppm"};
-    for (size_t i = 0; i < sizeof outputs / sizeof outputs[0]; i++)
-        remove(vfz_path(outputs[i]));
+    /* no output of the last program (two are inputs: vfz_in); "adir",
+     * the folder an output must not replace, stays */
+    for (int i = 0; i < VFZ_NOUT; i++)
+        if (vfz_out[i] && vfz_out[i][0] && strcmp(vfz_out[i], "adir") != 0)
+            remove(vfz_path(vfz_out[i]));
+    remove(vfz_path("cb.ppm"));
     reader r = {data, n, 0};
     trace = getenv("VFZ_TRACE") != NULL;
     depth = -1;

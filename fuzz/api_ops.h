@@ -9,18 +9,19 @@
  * values (small, so that a program renders in a millisecond) and the
  * invalid and hostile ones (0, -1, NaN, infinities, INT_MAX ...):
  *
- *   F  flt    one byte: < VFZ_NFLT a table value (0, +-1, NaN, +-inf,
+ *   F  flt    one byte: < VFZ_NFLT vfz_flt[b] (0, +-1, NaN, +-inf,
  *             1e300, 1e-300, DBL_MAX, -0, .5 ...); VFZ_RAW then 8 raw bytes
  *             (any double); otherwise (b - VFZ_NFLT - 1) / 8 - 4
  *   M  mflt   a moderate float for transforms and steps (0.25 .. 16 and
- *             the invalid ones): b % 16 into a table
+ *             the invalid ones): b % 16 into vfz_mflt
  *   I  id     b % 8: 0..5, INT_MAX - 1, INT_MAX
- *   S  size   b % 10: 0, -1, 1..5, 65537, INT_MAX, INT_MIN
- *   D  fields b % 16: one field (0..9), RGB+O, all, 0, 0x400, -1, colours
+ *   S  size   b % 10 into vfz_size: 0, -1, 1..5, 65537, INT_MAX, INT_MIN
+ *   D  fields b % 16 into vfz_fields: one field (0..9), RGB+O, all, 0,
+ *             0x400, -1, colours
  *   E  enum   b % 12 (0 and 10, 11 are invalid for every enum)
  *   B  bool   the byte itself (vlbool is a char: 2 and -1 are true)
- *   N  name   b % 13: an output file name (see api.c), NULL, "" ...
- *   L  file   b % 12: an input file (see api.c), NULL, missing, a folder ...
+ *   N  name   b % 13 into vfz_out: an output file name, NULL, "" ...
+ *   L  file   b % 12 into vfz_in: an input file, NULL, missing, a folder ...
  *   P  script a callback script: a count byte (% 8), then per op a code
  *             byte (% VFZ_NCOPS) and its arguments (see VFZ_COPS)
  *
@@ -36,6 +37,19 @@
 
 #define VFZ_NFLT 24
 #define VFZ_RAW 255
+
+/* The choosers' tables (api.c), where the seeds find the bytes of values. */
+#define VFZ_NMFLT 16
+#define VFZ_NSIZE 10
+#define VFZ_NFIELDS 16
+#define VFZ_NOUT 13
+#define VFZ_NIN 12
+extern const double vfz_flt[VFZ_NFLT];            /* F below VFZ_NFLT */
+extern const double vfz_mflt[VFZ_NMFLT];          /* M */
+extern const int vfz_size[VFZ_NSIZE];             /* S */
+extern const int vfz_fields[VFZ_NFIELDS];         /* D */
+extern const char *const vfz_out[VFZ_NOUT];       /* N: in the scratch folder */
+extern const char *const vfz_in[VFZ_NIN];         /* L: in the scratch folder */
 
 /* commands: name, argument letters */
 #define VFZ_OPS(X)                                                                    \

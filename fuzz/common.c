@@ -35,7 +35,8 @@ static void remove_scratch(void)
     rmdir(scratch);
 }
 
-const char *vfz_dir(void)
+/* The scratch folder, made on first use. */
+static const char *vfz_dir(void)
 {
     if (!scratch[0]) {
         const char *tmp = getenv("TMPDIR");

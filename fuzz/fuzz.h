@@ -24,9 +24,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* The scratch folder of this process (made on first use, under $TMPDIR or
- * /tmp, removed at exit) and a file in it (static buffer, 8 slots). */
-const char *vfz_dir(void);
+/* A file in the scratch folder of this process (made on first use, under
+ * $TMPDIR or /tmp, removed at exit); static buffer, 8 slots. */
 const char *vfz_path(const char *name);
 
 /* Write n bytes to path; 0 on failure. */

@@ -367,33 +367,54 @@ static size_t volume_seed(int i, buf *b)
 }
 
 /* ---- programs --------------------------------------------------------------------
- * Argument bytes (see the choosers in api.c): */
+ * Argument bytes: a value's index in its chooser's table (api_ops.h),
+ * found by value, so that a seed says what it means. */
 
-/* F: a table value or the grid (b - VFZ_NFLT - 1) / 8 - 4 */
+/* In a function of unsigned: return the first k < n for which match holds. */
+#define FIND(n, match)                                                                  \
+    for (unsigned k = 0; k < (n); k++)                                                  \
+        if (match)                                                                      \
+            return k
+
+/* F: x's index in vfz_flt, else the nearest point of the grid
+ * (b - VFZ_NFLT - 1) / 8 - 4, which runs from -4 to 24.625 */
 static unsigned F(double x)
 {
-    static const double t[] = {0, 1, -1, .5};
-    for (unsigned k = 0; k < sizeof t / sizeof t[0]; k++)
-        if (x == t[k])
-            return k;
-    if (x == .25) return 14;
-    if (x == .75) return 15;
-    if (x == 2) return 11;
-    if (x == 10) return 12;
-    if (x == 100) return 13;
+    FIND(VFZ_NFLT, vfz_flt[k] == x);
     long g = lround((x + 4) * 8) + VFZ_NFLT + 1;
     return (unsigned)(g < VFZ_NFLT + 1 ? VFZ_NFLT + 1 : g > 254 ? 254 : g);
 }
-/* M: 1 2 4 8 .5 .25 16 3 -4 .1 0 -1 NaN inf 1e-300 1.5 */
-enum { M1, M2, M4, M8, MHALF, MQUARTER, M16, M3, MMINUS4, MTENTH };
-/* D: one field 0..9 in bit order, then O|R|G|B, all */
-enum { DO, DR, DG, DB, DKA, DKD, DKS, DN, DRFR, DF, DORGB, DALL };
-/* S: 0 -1 1 2 3 4 5 */
-enum { S0, SM1, S1, S2, S3, S4, S5 };
-/* N: output names */
-enum { NPPM, NPGM, NPNG, NBMP, NTGA, NJPG, NVLB = 11 };
-/* L: input files */
-enum { LV222, LF333, LC2, LPGM, LPPM, LPNG, LVOX = 10, LRENDERED = 11 };
+
+/* M, S, D, N, L: the value must be in the table (a seed's bug if not) */
+static unsigned M(double x)
+{
+    FIND(VFZ_NMFLT, vfz_mflt[k] == x);
+    vfz_fail("seeds.c: M(%g) is not in vfz_mflt", x);
+}
+
+static unsigned S(int x)
+{
+    FIND(VFZ_NSIZE, vfz_size[k] == x);
+    vfz_fail("seeds.c: S(%d) is not in vfz_size", x);
+}
+
+static unsigned D(int x)
+{
+    FIND(VFZ_NFIELDS, vfz_fields[k] == x);
+    vfz_fail("seeds.c: D(0x%x) is not in vfz_fields", (unsigned)x);
+}
+
+static unsigned N(const char *name)
+{
+    FIND(VFZ_NOUT, vfz_out[k] && strcmp(vfz_out[k], name) == 0);
+    vfz_fail("seeds.c: N(%s) is not in vfz_out", name);
+}
+
+static unsigned L(const char *name)
+{
+    FIND(VFZ_NIN, vfz_in[k] && strcmp(vfz_in[k], name) == 0);
+    vfz_fail("seeds.c: L(%s) is not in vfz_in", name);
+}
 
 #define OP(b, name) putb(b, VFZ_##name)
 #define C(b, name) putb(b, VFZ_C_##name)
@@ -411,7 +432,7 @@ static void scene_start(buf *b, unsigned cam, unsigned name)
 {
     OP(b, SCENE);
     OP(b, CAMERA); putb(b, cam);
-    OP(b, IMAGE); putb(b, name); putb(b, F(1)); putb(b, S4); putb(b, S4);
+    OP(b, IMAGE); putb(b, name); putb(b, F(1)); putb(b, S(4)); putb(b, S(4));
     OP(b, AMBIENT); putb(b, F(1)); putb(b, F(1)); putb(b, F(1)); putb(b, F(.5));
     OP(b, POINTLIGHT);
     putb(b, F(0)); putb(b, F(10)); putb(b, F(-10));        /* position */
@@ -423,8 +444,8 @@ static void scene_start(buf *b, unsigned cam, unsigned name)
 static void object_start(buf *b, unsigned dx)
 {
     OP(b, OBJECT);
-    op3(b, VFZ_SCALE, M8, M8, M8);
-    op3(b, VFZ_TRANSLATE, dx, MMINUS4, MMINUS4);
+    op3(b, VFZ_SCALE, M(8), M(8), M(8));
+    op3(b, VFZ_TRANSLATE, dx, M(-4), M(-4));
 }
 
 /* vlFunction(fields, a ball of opacity o and colour by x) */
@@ -432,9 +453,20 @@ static void ball_function(buf *b, unsigned fields)
 {
     OP(b, FUNCTION); putb(b, fields);
     putb(b, 3);                                          /* three ops */
-    C(b, SET); putb(b, DO); putb(b, VFZ_X_BALL); putb(b, F(.5));
-    C(b, SET); putb(b, DR); putb(b, VFZ_X_COORD); putb(b, F(1));
-    C(b, SET); putb(b, DF); putb(b, VFZ_X_BALL); putb(b, F(1));
+    C(b, SET); putb(b, D(VL_O)); putb(b, VFZ_X_BALL); putb(b, F(.5));
+    C(b, SET); putb(b, D(VL_R)); putb(b, VFZ_X_COORD); putb(b, F(1));
+    C(b, SET); putb(b, D(VL_F)); putb(b, VFZ_X_BALL); putb(b, F(1));
+}
+
+/* vlVoxelize(fields over the cube -4 .. 4, values 0 .. 1, x y z points,
+ * type, byte order endian) into out.vox.vlb */
+static void voxelize(buf *b, int fields, int x, int y, int z, vlenum type, vlenum endian)
+{
+    OP(b, VOXELIZE); putb(b, 0); putb(b, D(fields));
+    for (int k = 0; k < 6; k++)
+        putb(b, M(4));                                   /* v1 (the chooser negates it), v2 */
+    putb(b, F(0)); putb(b, F(1)); putb(b, S(x)); putb(b, S(y)); putb(b, S(z));
+    putb(b, type); putb(b, endian); putb(b, N("out.vox.vlb"));
 }
 
 static size_t api_seed(int i, buf *b)
@@ -442,159 +474,156 @@ static size_t api_seed(int i, buf *b)
     OP(b, INIT);
     switch (i) {
     case 0:                                              /* DVR of a field function */
-        scene_start(b, 0, NPPM);
-        object_start(b, MMINUS4);
-        ball_function(b, DALL);
-        OP(b, SET); putb(b, DKA); putb(b, F(1));
-        OP(b, SET); putb(b, DKD); putb(b, F(.5));
+        scene_start(b, 0, N("out.ppm"));
+        object_start(b, M(-4));
+        ball_function(b, D(0x3ff));
+        OP(b, SET); putb(b, D(VL_KA)); putb(b, F(1));
+        OP(b, SET); putb(b, D(VL_KD)); putb(b, F(.5));
         OP(b, ESTIMATENORMAL);
         OP(b, END);
         OP(b, END);
         break;
     case 1:                                              /* datasets and their relatives */
-        OP(b, LOAD); putb(b, 1); putb(b, LV222);
-        OP(b, LOAD); putb(b, 2); putb(b, LPPM);          /* ids 2, 3, 4 */
+        OP(b, LOAD); putb(b, 1); putb(b, L("v222.vlb"));
+        OP(b, LOAD); putb(b, 2); putb(b, L("c.ppm"));    /* ids 2, 3, 4 */
         OP(b, MAPPING); putb(b, 1); putb(b, VL_RAMP); putb(b, 0); putb(b, 1);  /* k 1, n 2 */
         putb(b, F(0)); putb(b, F(0)); putb(b, F(1)); putb(b, F(1));
         OP(b, TRAJECTORY); putb(b, 1); putb(b, VL_LINE); putb(b, 1); putb(b, 1);
         putb(b, F(.5)); putb(b, F(.5)); putb(b, F(0)); putb(b, F(.5)); putb(b, F(.5)); putb(b, F(1));
-        scene_start(b, 0, NPGM);
-        OP(b, LOAD); putb(b, 5); putb(b, LPGM);
-        object_start(b, MMINUS4);
-        OP(b, DATASET); putb(b, DO); putb(b, 1); putb(b, 1);
-        OP(b, MAP); putb(b, DR); putb(b, DO); putb(b, 1); putb(b, 1);
-        OP(b, LATHE); putb(b, DF); putb(b, 5); putb(b, F(.1)); putb(b, 1);
-        OP(b, SWEEP); putb(b, DG); putb(b, 5); putb(b, 1); putb(b, 1);
-        OP(b, TEXTURE); putb(b, DB); putb(b, VL_CYLINDRICAL); putb(b, 2); putb(b, 1);
-        OP(b, TILE); putb(b, DB); putb(b, F(2)); putb(b, F(2)); putb(b, F(1));
+        scene_start(b, 0, N("out.pgm"));
+        OP(b, LOAD); putb(b, 5); putb(b, L("g.pgm"));
+        object_start(b, M(-4));
+        OP(b, DATASET); putb(b, D(VL_O)); putb(b, 1); putb(b, 1);
+        OP(b, MAP); putb(b, D(VL_R)); putb(b, D(VL_O)); putb(b, 1); putb(b, 1);
+        OP(b, LATHE); putb(b, D(VL_F)); putb(b, 5); putb(b, F(.125)); putb(b, 1);
+        OP(b, SWEEP); putb(b, D(VL_G)); putb(b, 5); putb(b, 1); putb(b, 1);
+        OP(b, TEXTURE); putb(b, D(VL_B)); putb(b, VL_CYLINDRICAL); putb(b, 2); putb(b, 1);
+        OP(b, TILE); putb(b, D(VL_B)); putb(b, F(2)); putb(b, F(2)); putb(b, F(1));
         OP(b, INTERP); putb(b, VL_CUBIC); putb(b, F(.25)); putb(b, F(.5));
-        OP(b, DATASET); putb(b, DKA); putb(b, 3); putb(b, 0);
+        OP(b, DATASET); putb(b, D(VL_KA)); putb(b, 3); putb(b, 0);
         OP(b, ESTIMATENORMAL);
         OP(b, NORMAL); putb(b, 2);
-        C(b, FIELD); putb(b, DO);
+        C(b, FIELD); putb(b, D(VL_O));
         C(b, FLIPNORMAL);
         OP(b, END);
-        OP(b, VOXELIZE); putb(b, 0); putb(b, DORGB);
-        putb(b, M4); putb(b, M4); putb(b, M4); putb(b, M4); putb(b, M4); putb(b, M4); /* -4 .. 4 */
-        putb(b, F(0)); putb(b, F(1)); putb(b, S3); putb(b, S3); putb(b, S3);
-        putb(b, VL_UINT16); putb(b, VL_BIG); putb(b, NVLB);
+        voxelize(b, VL_O | VL_R | VL_G | VL_B, 3, 3, 3, VL_UINT16, VL_BIG);
         OP(b, END);
-        scene_start(b, 1, NPPM);                         /* the voxelised file, rendered */
-        OP(b, LOAD); putb(b, 5); putb(b, LVOX);
-        object_start(b, MMINUS4);
-        OP(b, DATASET); putb(b, DO); putb(b, 5); putb(b, 1);
+        scene_start(b, 1, N("out.ppm"));                 /* the voxelised file, rendered */
+        OP(b, LOAD); putb(b, 5); putb(b, L("out.vox.vlb"));
+        object_start(b, M(-4));
+        OP(b, DATASET); putb(b, D(VL_O)); putb(b, 5); putb(b, 1);
         OP(b, END);
         OP(b, END);
         OP(b, END);
         break;
     case 2:                                              /* a scene graph, DSR and MIP */
         OP(b, RENDERTYPE); putb(b, VL_DSR);              /* top: out of scope */
-        scene_start(b, 4, NPNG);
+        scene_start(b, 4, N("out.png"));
         OP(b, RENDERTYPE); putb(b, VL_DSR);
         OP(b, OBJECT);
         for (int k = 0; k < 2; k++) {
-            object_start(b, k ? M1 : MMINUS4);
+            object_start(b, k ? M(1) : M(-4));
             OP(b, VLUFUNCTION); putb(b, k ? 0 : 2); putb(b, 1); putb(b, F(0));
-            OP(b, SET); putb(b, DO); putb(b, F(1));
+            OP(b, SET); putb(b, D(VL_O)); putb(b, F(1));
             OP(b, END);
         }
-        OP(b, FUNCTION); putb(b, DALL); putb(b, 5);
-        C(b, CHILDFIELD); putb(b, DF); putb(b, 1);
-        C(b, SET); putb(b, DF); putb(b, VFZ_X_ACC); putb(b, F(0));
+        OP(b, FUNCTION); putb(b, D(0x3ff)); putb(b, 5);
+        C(b, CHILDFIELD); putb(b, D(VL_F)); putb(b, 1);
+        C(b, SET); putb(b, D(VL_F)); putb(b, VFZ_X_ACC); putb(b, F(0));
         C(b, CHILDHIT); putb(b, 2);
         C(b, CHILDNORMAL); putb(b, 1);
-        C(b, SET); putb(b, DORGB); putb(b, VFZ_X_ACCSCALE); putb(b, F(1));
-        OP(b, SURFACE); putb(b, DF); putb(b, F(0));
+        C(b, SET); putb(b, D(VL_O | VL_R | VL_G | VL_B)); putb(b, VFZ_X_ACCSCALE); putb(b, F(1));
+        OP(b, SURFACE); putb(b, D(VL_F)); putb(b, F(0));
         OP(b, END);
         OP(b, RENDERTYPE); putb(b, VL_MIP);
-        object_start(b, M2);
-        ball_function(b, DORGB);
+        object_start(b, M(2));
+        ball_function(b, D(VL_O | VL_R | VL_G | VL_B));
         OP(b, END);
         OP(b, END);
         break;
     case 3:                                              /* deformations */
-        scene_start(b, 0, NPPM);
-        object_start(b, MMINUS4);
+        scene_start(b, 0, N("out.ppm"));
+        object_start(b, M(-4));
         OP(b, STF); putb(b, 1);
-        C(b, MOVE); putb(b, 0); putb(b, F(1)); putb(b, F(.1));
+        C(b, MOVE); putb(b, 0); putb(b, F(1)); putb(b, F(.125));
         OP(b, VLUSTF); putb(b, 2); putb(b, 0); putb(b, F(45));
-        OP(b, FREEFORM); putb(b, 1); putb(b, 1); putb(b, 100); putb(b, F(.1)); putb(b, S4);
-        op3(b, VFZ_BOUNDARY, M1, M1, M2);
-        ball_function(b, DALL);
+        OP(b, FREEFORM); putb(b, 1); putb(b, 1); putb(b, 100); putb(b, F(.125)); putb(b, S(4));
+        op3(b, VFZ_BOUNDARY, M(1), M(1), M(2));
+        ball_function(b, D(0x3ff));
         OP(b, END);
-        object_start(b, M1);
+        object_start(b, M(1));
         OP(b, VLUSTF); putb(b, 1); putb(b, 1); putb(b, F(0));
         OP(b, VLUFUNCTION); putb(b, 4); putb(b, 2); putb(b, F(10));
-        OP(b, SET); putb(b, DO); putb(b, F(.25));
+        OP(b, SET); putb(b, D(VL_O)); putb(b, F(.25));
         OP(b, END);
         OP(b, END);
         break;
     case 4:                                              /* reflection and refraction */
         OP(b, SCENE);
-        OP(b, TOGGLE); putb(b, 11); putb(b, 1);          /* all toggles on */
+        OP(b, TOGGLE); putb(b, D(0x3ff)); putb(b, 1);    /* all toggles on */
         OP(b, RAYDEPTH); putb(b, 3);
         OP(b, SUPERSAMPLE); putb(b, 3);
         OP(b, BACKGROUND); putb(b, F(.25)); putb(b, F(.5)); putb(b, F(1));
         OP(b, DIRLIGHT); putb(b, F(1)); putb(b, F(-1)); putb(b, F(1)); putb(b, F(1)); putb(b, F(1));
         putb(b, F(1)); putb(b, F(1));
         OP(b, CAMERA); putb(b, 0);
-        OP(b, IMAGE); putb(b, NPPM); putb(b, F(1.5)); putb(b, S5); putb(b, S3);
-        OP(b, WINDOW); putb(b, S1); putb(b, S1); putb(b, S4); putb(b, S2);
-        object_start(b, MMINUS4);
-        ball_function(b, DALL);
-        OP(b, SET); putb(b, DRFR); putb(b, F(1.5));
-        OP(b, SET); putb(b, DKS); putb(b, F(1));
-        OP(b, SET); putb(b, DN); putb(b, F(10));
+        OP(b, IMAGE); putb(b, N("out.ppm")); putb(b, F(1.5)); putb(b, S(5)); putb(b, S(3));
+        OP(b, WINDOW); putb(b, S(1)); putb(b, S(1)); putb(b, S(4)); putb(b, S(2));
+        object_start(b, M(-4));
+        ball_function(b, D(0x3ff));
+        OP(b, SET); putb(b, D(VL_RFR)); putb(b, F(1.5));
+        OP(b, SET); putb(b, D(VL_KS)); putb(b, F(1));
+        OP(b, SET); putb(b, D(VL_N)); putb(b, F(10));
         OP(b, ESTIMATENORMAL);
         OP(b, END);
-        object_start(b, M1);
-        OP(b, SET); putb(b, DALL); putb(b, F(.5));
+        object_start(b, M(1));
+        OP(b, SET); putb(b, D(0x3ff)); putb(b, F(.5));
         OP(b, END);
         OP(b, END);
         break;
     case 5:                                              /* render textures, no camera */
         OP(b, SCENE);
-        object_start(b, MMINUS4);
-        ball_function(b, DALL);
-        OP(b, SURFACE); putb(b, DF); putb(b, F(.5));
-        OP(b, RENDERTEXTURE); putb(b, VL_SPHERICAL); putb(b, NPGM); putb(b, VL_16BIT); putb(b, S4); putb(b, S3);
-        OP(b, RENDERTEXTURE); putb(b, VL_PLANEZ1); putb(b, NPNG); putb(b, VL_8BIT); putb(b, S3); putb(b, S3);
+        object_start(b, M(-4));
+        ball_function(b, D(0x3ff));
+        OP(b, SURFACE); putb(b, D(VL_F)); putb(b, F(.5));
+        OP(b, RENDERTEXTURE); putb(b, VL_SPHERICAL); putb(b, N("out.pgm"));
+        putb(b, VL_16BIT); putb(b, S(4)); putb(b, S(3));
+        OP(b, RENDERTEXTURE); putb(b, VL_PLANEZ1); putb(b, N("out.png"));
+        putb(b, VL_8BIT); putb(b, S(3)); putb(b, S(3));
         OP(b, END);
         OP(b, END);
         OP(b, SCENE);
-        OP(b, LOAD); putb(b, 1); putb(b, LRENDERED);
-        object_start(b, MMINUS4);
-        OP(b, TEXTURE); putb(b, DORGB); putb(b, VL_SPHERICAL); putb(b, 1); putb(b, 1);
+        OP(b, LOAD); putb(b, 1); putb(b, L("out.pgm"));
+        object_start(b, M(-4));
+        OP(b, TEXTURE); putb(b, D(VL_O | VL_R | VL_G | VL_B));
+        putb(b, VL_SPHERICAL); putb(b, 1); putb(b, 1);
         OP(b, END);
-        OP(b, VOXELIZE); putb(b, 0); putb(b, DO);
-        putb(b, M4); putb(b, M4); putb(b, M4); putb(b, M4); putb(b, M4); putb(b, M4); /* -4 .. 4 */
-        putb(b, F(0)); putb(b, F(1)); putb(b, S2); putb(b, S3); putb(b, S1);
-        putb(b, VL_DOUBLE); putb(b, VL_LITTLE); putb(b, NVLB);
+        voxelize(b, VL_O, 2, 3, 1, VL_DOUBLE, VL_LITTLE);
         OP(b, END);
         break;
     case 6:                                              /* fault injection in a full scene */
         OP(b, FAILALLOC); putb(b, 6);
-        scene_start(b, 0, NPPM);
-        OP(b, LOAD); putb(b, 1); putb(b, LF333);
-        object_start(b, MMINUS4);
-        OP(b, DATASET); putb(b, DALL); putb(b, 1); putb(b, 1);
+        scene_start(b, 0, N("out.ppm"));
+        OP(b, LOAD); putb(b, 1); putb(b, L("f333.vlb"));
+        object_start(b, M(-4));
+        OP(b, DATASET); putb(b, D(0x3ff)); putb(b, 1); putb(b, 1);
         OP(b, END);
         OP(b, FAILALLOC); putb(b, 2);
         OP(b, END);
         break;
     case 7:                                              /* commands out of scope */
-        OP(b, SET); putb(b, DO); putb(b, F(1));          /* top */
+        OP(b, SET); putb(b, D(VL_O)); putb(b, F(1));     /* top */
         OP(b, CALLBACKCMD); putb(b, 0);
-        OP(b, PARALLEL); putb(b, 0); putb(b, S2);
+        OP(b, PARALLEL); putb(b, 0); putb(b, S(2));
         OP(b, SCENE);
         OP(b, SCENE);
-        OP(b, LOAD); putb(b, 7); putb(b, LV222);
+        OP(b, LOAD); putb(b, 7); putb(b, L("v222.vlb"));
         OP(b, CALLBACKCMD); putb(b, 6);
         OP(b, OBJECT);
         OP(b, CAMERA); putb(b, 0);
         OP(b, CALLBACKCMD); putb(b, 7);
         OP(b, CALLBACKCMD); putb(b, 5);
-        OP(b, FUNCTION); putb(b, DO); putb(b, 3);
+        OP(b, FUNCTION); putb(b, D(VL_O)); putb(b, 3);
         C(b, OUTSIDE); putb(b, 1);
         C(b, OUTSIDE); putb(b, 2);
         C(b, GETNORMAL); putb(b, 1);
@@ -609,13 +638,13 @@ static size_t api_seed(int i, buf *b)
         break;
     case 8:                                              /* image formats */
         for (int k = 0; k < 4; k++) {
-            static const unsigned names[4] = {NPNG, NTGA, 12, NPGM};   /* 12: .pfm */
+            static const char *const names[4] = {"out.png", "out.tga", "out.pfm", "out.pgm"};
             OP(b, SCENE);
             OP(b, CAMERA); putb(b, 0);
             OP(b, IMAGEFORMAT); putb(b, k % 2); putb(b, k < 2);         /* 8 or 16 bits, alpha */
-            OP(b, IMAGE); putb(b, names[k]); putb(b, F(1)); putb(b, S3); putb(b, S2);
-            object_start(b, MMINUS4);
-            ball_function(b, DALL);
+            OP(b, IMAGE); putb(b, N(names[k])); putb(b, F(1)); putb(b, S(3)); putb(b, S(2));
+            object_start(b, M(-4));
+            ball_function(b, D(0x3ff));
             OP(b, END);
             OP(b, END);
         }

@@ -6,11 +6,7 @@ if(TARGET test_fuzz_regress)
   target_sources(test_fuzz_regress PRIVATE ${VFZ_DIR}/common.c ${VFZ_DIR}/load.c ${VFZ_DIR}/api.c
                  ${VFZ_DIR}/seeds.c)
   target_include_directories(test_fuzz_regress PRIVATE ${VFZ_DIR})
-  # stb compiled in, so that a sanitizer build sees inside it (fuzz/stb.c)
-  find_path(VFZ_STB_INCLUDE stb/stb_image.h)
-  if(VFZ_STB_INCLUDE)
-    target_sources(test_fuzz_regress PRIVATE ${VFZ_DIR}/stb.c)
-    set_source_files_properties(${VFZ_DIR}/stb.c DIRECTORY ${PROJECT_SOURCE_DIR}/tests
-                                PROPERTIES COMPILE_OPTIONS "-w;-fno-sanitize=shift-base")
-  endif()
+  # stb compiled in, so that a sanitizer build sees inside it (VFZ_STB,
+  # the root CMakeLists.txt)
+  target_sources(test_fuzz_regress PRIVATE ${VFZ_STB})
 endif()

@@ -1,17 +1,19 @@
 /*
  * fault.h - what the fault tests share (header only, static functions):
- * small input files, closing every open block, where the block stack is
- * (seen from outside, through the API), the heap in use, and comparing
- * files.
+ * small input files, a camera and a free-form grid, closing every open
+ * block (where the block stack is: vlt_place, place.h), the heap in use,
+ * comparing files, and finding temporaries left behind.
  */
 #ifndef VL_FAULT_H
 #define VL_FAULT_H
 
+#include <dirent.h>
 #include <malloc.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "place.h"
 #include "testutil.h"
 #include "io/io.h"
 #include "util/util.h"
@@ -41,25 +43,21 @@ static inline void flt_files(void)
     }
 }
 
-/* Where the block stack is, seen through the API: 0 top, 1 scene, 2 object,
- * 3 child object, -1 not initialised.  Each probe fails in exactly one
- * place with ERR_BADPARAMS (elsewhere ERR_OUTSIDESCOPE); before vlInit none
- * touches the flag.  Changes the flag. */
-static inline int flt_place(void)
+/* A perspective camera 20 units in front of the origin, looking at it. */
+static inline vlcamera flt_camera(void)
 {
-    vlScale(0, 1, 1);                          /* scope 3 */
-    vlenum a = vlError();
-    vlRayDepth(-1);                            /* scope 2 */
-    vlenum b = vlError();
-    vlParallel(NULL, NULL, 0, NULL, 0, 1);     /* scope 1 */
-    vlenum c = vlError();
-    if (a == b && b == c)
-        return -1;
-    if (a == ERR_BADPARAMS) {
-        vlSurface(0, 0);                       /* in a child: ERR_OUTSIDESCOPE first */
-        return vlError() == ERR_OUTSIDESCOPE ? 3 : 2;
-    }
-    return b == ERR_BADPARAMS ? 1 : c == ERR_BADPARAMS ? 0 : -2;
+    vlcamera c = {{0, 0, -20}, {0, 0, 0}, {0, 1, 0}, 1, {.8, .8}, VL_PERSPECTIVE};
+    return c;
+}
+
+/* The identity free-form grid of vlFreeForm, its second layer along x
+ * moved by bulge (0: the identity). */
+static inline void flt_grid(vlvector c[4][4][4], double bulge)
+{
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            for (int k = 0; k < 4; k++)
+                vl_v3_set(c[i][j][k], i / 3. + (i == 1 ? bulge : 0), j / 3., k / 3.);
 }
 
 /* vlEnd until vlib is no longer initialised; the number of vlEnd calls (-1
@@ -67,7 +65,7 @@ static inline int flt_place(void)
 static inline int flt_close_all(void)
 {
     int n = 0;
-    while (flt_place() >= 0) {
+    while (vlt_place() >= 0) {
         if (n == 16)
             return -1;
         vlEnd();
@@ -94,6 +92,18 @@ static inline int flt_file_is(const char *path, const char *b, size_t n)
     int same = b ? got && len == n && memcmp(got, b, n) == 0 : got == NULL;
     free(got);
     return same;
+}
+
+/* No temporary file (src/io writes one beside its target) in folder dir. */
+static inline void flt_no_temporaries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    while (d && (e = readdir(d)) != NULL)
+        if (strstr(e->d_name, ".tmp"))
+            fail_msg("a temporary file was left in %s: %s", dir, e->d_name);
+    if (d)
+        closedir(d);
 }
 
 #endif

@@ -23,7 +23,6 @@
  *
  * VL_THREADS=1, so the allocations come in the same order in every run.
  */
-#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -74,6 +73,8 @@ static void obs_file(obs *o, const char *path)
     remove(path);
 }
 
+static int same(const obs *a, const obs *b) { return a->n == b->n && memcmp(a->b, b->b, a->n) == 0; }
+
 /* ---- scenarios ---------------------------------------------------------------- */
 
 typedef struct scenario {
@@ -84,20 +85,15 @@ typedef struct scenario {
     int closes;                   /* cmd is a block-closing vlEnd: observe checks it */
 } scenario;
 
-static const char *path_a, *path_b, *path_vox, *path_tex;
-static char buf_a[700], buf_b[700], buf_vox[700], buf_tex[700];
+static char path_a[700], path_b[700], path_vox[700], path_tex[700];
 
 static void paths(void)
 {
     flt_files();
-    snprintf(buf_a, sizeof buf_a, "%s", vlt_path("a.ppm"));
-    snprintf(buf_b, sizeof buf_b, "%s", vlt_path("b.ppm"));
-    snprintf(buf_vox, sizeof buf_vox, "%s", vlt_path("v.vlb"));
-    snprintf(buf_tex, sizeof buf_tex, "%s", vlt_path("t.pgm"));
-    path_a = buf_a;
-    path_b = buf_b;
-    path_vox = buf_vox;
-    path_tex = buf_tex;
+    snprintf(path_a, sizeof path_a, "%s", vlt_path("a.ppm"));
+    snprintf(path_b, sizeof path_b, "%s", vlt_path("b.ppm"));
+    snprintf(path_vox, sizeof path_vox, "%s", vlt_path("v.vlb"));
+    snprintf(path_tex, sizeof path_tex, "%s", vlt_path("t.pgm"));
 }
 
 /* observe the place of the block stack */
@@ -105,7 +101,7 @@ static obs obs_place(vlenum e)
 {
     (void)e;
     obs o = {0};
-    obs_printf(&o, "place %d", flt_place());
+    obs_printf(&o, "place %d", vlt_place());
     return o;
 }
 
@@ -160,12 +156,6 @@ static obs obs_traj(vlenum e)
 }
 
 /* -- scene outputs -- */
-static vlcamera camera(void)
-{
-    vlcamera c = {{0, 0, -20}, {0, 0, 0}, {0, 1, 0}, 1, {.8, .8}, VL_PERSPECTIVE};
-    return c;
-}
-
 static void ball(vlvector p, void *misc)
 {
     (void)misc;
@@ -192,7 +182,7 @@ static void s_image(void)
     remove(path_b);
     vlInit();
     vlScene();
-    vlcamera c = camera();
+    vlcamera c = flt_camera();
     vlCamera(&c);
     vlImage((vlstring)path_a, 1, 2, 2);
 }
@@ -335,7 +325,7 @@ static void s_render(void)
     remove(path_tex);
     vlInit();
     vlScene();
-    vlcamera c = camera();
+    vlcamera c = flt_camera();
     vlCamera(&c);
     vlImage((vlstring)path_a, 1, 4, 4);
     vlAmbient(1, 1, 1, .2);
@@ -363,7 +353,7 @@ static obs obs_render(vlenum e)
 {
     (void)e;
     obs o = {0};
-    if (flt_place() == 2) {
+    if (vlt_place() == 2) {
         vlEnd();
         obs_printf(&o, "object: %s ", vlErrorString(vlError()));
     }
@@ -381,7 +371,7 @@ static void s_end_object(void)
     vlInit();
     vlLoad(1, flt_vlb);
     vlScene();
-    vlcamera c = camera();
+    vlcamera c = flt_camera();
     vlCamera(&c);
     remove(path_a);
     vlImage((vlstring)path_a, 1, 3, 3);
@@ -399,7 +389,7 @@ static void c_end(void) { vlEnd(); }
 static obs obs_end_object(vlenum e)
 {
     obs o = {0};
-    int place = flt_place();
+    int place = vlt_place();
     if (place != 1)
         fail_msg("a vlEnd of an object that left %s did not close it (place %d)", vlErrorString(e), place);
     vlEnd();                                          /* render what there is */
@@ -422,7 +412,7 @@ static void s_end_scene(void)
     vlLoad(1, flt_vlb);
     vlLoad(2, flt_ppm);
     vlScene();
-    vlcamera c = camera();
+    vlcamera c = flt_camera();
     vlCamera(&c);
     vlImage((vlstring)path_a, 1, 4, 4);
     vlSuperSample(2);
@@ -442,29 +432,14 @@ static void s_end_scene(void)
     vlVoxelize(&v);
 }
 
-/* No temporary files left beside the outputs. */
-static void no_temporaries(void)
-{
-    DIR *d = opendir(vlt_dir());
-    struct dirent *e;
-    while (d && (e = readdir(d)) != NULL)
-        if (strstr(e->d_name, ".tmp"))
-            fail_msg("a temporary file was left behind: %s", e->d_name);
-    if (d)
-        closedir(d);
-}
-
 /* Whether the file at path is the earlier file `old` or (the whole of)
  * the reference ref; it is removed. */
 static int old_or_whole(const char *path, const char *old, size_t n_old, const obs *ref)
 {
     obs now = {0};
-    size_t n;
-    char *b = vlt_read_file(path, &n);
-    int is_old = b && n == n_old && memcmp(b, old, n) == 0;
-    free(b);
+    int is_old = flt_file_is(path, old, n_old);
     obs_file(&now, path);
-    int ok = is_old || (now.n == ref->n && memcmp(now.b, ref->b, now.n) == 0);
+    int ok = is_old || same(&now, ref);
     free(now.b);
     return ok;
 }
@@ -472,16 +447,15 @@ static int old_or_whole(const char *path, const char *old, size_t n_old, const o
 static obs obs_end_scene(vlenum e)
 {
     obs o = {0};
-    int place = flt_place();
+    int place = vlt_place();
     if (place != 0)
         fail_msg("a vlEnd of a scene that left %s did not close it (place %d)", vlErrorString(e), place);
-    no_temporaries();
+    flt_no_temporaries(vlt_dir());
     if (e == ERR_OK || !ref_a.b) {
         obs a = {0}, v = {0};
         obs_file(&a, path_a);
         obs_file(&v, path_vox);
-        if (ref_a.b && (a.n != ref_a.n || memcmp(a.b, ref_a.b, a.n) || v.n != ref_vox.n
-                        || memcmp(v.b, ref_vox.b, v.n)))
+        if (ref_a.b && (!same(&a, &ref_a) || !same(&v, &ref_vox)))
             fail_msg("a scene that reported ERR_OK wrote other files than a run without failures");
         free(a.b);
         free(v.b);
@@ -498,8 +472,6 @@ static obs obs_end_scene(vlenum e)
 }
 
 /* ---- the runner ----------------------------------------------------------- */
-
-static int same(const obs *a, const obs *b) { return a->n == b->n && memcmp(a->b, b->b, a->n) == 0; }
 
 /* Run scenario s with each allocation of its command failing in turn;
  * the number of allocations the command made. */
@@ -598,18 +570,15 @@ static void test_blocks(void **state)
     run_all(list, N_OF(list));
 }
 
-static void s_load_top(void) { vlInit(); }
-static void s_load_scene(void) { vlInit(); vlScene(); }
-
 static void test_load(void **state)
 {
     (void)state;
     struct { const char *name, *file; int k; void (*setup)(void); } loads[] = {
-        {"vlLoad of a VLB (top block)", flt_vlb, 1, s_load_top},
-        {"vlLoad of a VLB (scene block)", flt_vlb, 1, s_load_scene},
-        {"vlLoad of a PGM", flt_pgm, 1, s_load_scene},
-        {"vlLoad of a PPM (3 channels)", flt_ppm, 3, s_load_top},
-        {"vlLoad of a PNG (4 channels)", flt_png, 4, s_load_scene},
+        {"vlLoad of a VLB (top block)", flt_vlb, 1, s_init},
+        {"vlLoad of a VLB (scene block)", flt_vlb, 1, s_scene},
+        {"vlLoad of a PGM", flt_pgm, 1, s_scene},
+        {"vlLoad of a PPM (3 channels)", flt_ppm, 3, s_init},
+        {"vlLoad of a PNG (4 channels)", flt_png, 4, s_scene},
     };
     for (size_t i = 0; i < N_OF(loads); i++) {
         load_file = loads[i].file;
@@ -710,10 +679,7 @@ int main(int argc, char **argv)
     }
     setenv("VL_THREADS", "1", 1);
     paths();
-    /* a free-form deformation with a bulge: not the identity */
-    for (int i = 0; i < 64; i++)
-        vl_v3_set(ffd[i / 16][i / 4 % 4][i % 4], i / 16 / 3. + (i / 16 == 1 ? .1 : 0), i / 4 % 4 / 3.,
-                  i % 4 / 3.);
+    flt_grid(ffd, .1);                        /* a bulge: not the identity */
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_blocks),          cmocka_unit_test(test_load),
         cmocka_unit_test(test_resources),       cmocka_unit_test(test_outputs),

@@ -18,9 +18,8 @@
 #include <unistd.h>
 
 #include "fuzz.h"
-#include "io/io.h"
+#include "io/iotest.h"
 #include "testutil.h"
-#include "util/util.h"
 
 typedef struct fz_case {
     const char *found;                    /* what it was, where */
@@ -295,9 +294,7 @@ static void test_seeds(void **state)
             char why[VLI_WHY] = "";
             assert_true(vfz_write(path, bytes, n));
             if (vli_load(path, &ds, &k, why) == ERR_OK) {
-                for (int c = 0; c < k; c++)
-                    vld_store_release(ds[c].store);
-                vl_free(ds);
+                iot_free(ds, k);
                 loaded++;
             } else if (strcmp(families[f], "vlb") == 0 || bytes[0] == 'P') {
                 fail_msg("%s seed %d does not load: %s", families[f], i, why);

@@ -36,7 +36,7 @@
 #include <unistd.h>
 
 #include "fault.h"
-#include "vlu.h"
+#include "render/rtest.h"
 
 /* Under AddressSanitizer, an allocation too large for memory returns NULL
  * (as malloc does) rather than stopping the program: vlib must cope. */
@@ -68,23 +68,6 @@ static void expect_error(const char *what, vlenum want)
         fail_msg("%s: %s, not %s", what, vlErrorString(vlError()), vlErrorString(want));
 }
 #define EXPECT(call, want) do { call; expect_error(#call, (want)); } while (0)
-
-static vlcamera camera(void)
-{
-    vlcamera c = {{0, 0, -20}, {0, 0, 0}, {0, 1, 0}, 1, {.8, .8}, VL_PERSPECTIVE};
-    return c;
-}
-
-/* the size of the PPM at path, 0 0 when it is not one */
-static void ppm_size(const char *path, int *w, int *h)
-{
-    size_t n;
-    char *b = vlt_read_file(path, &n);
-    *w = *h = 0;
-    if (b && sscanf(b, "P6 %d %d", w, h) != 2)
-        *w = *h = 0;
-    free(b);
-}
 
 /* ---- callbacks that return hostile values ------------------------------------------ */
 
@@ -150,7 +133,7 @@ static void hostile_scene(const how *h, vlenum render_type)
     vlTrajectory(1, VL_LINE, line, hostile_scale, hostile_up);
     vlTrajectory(2, VL_CIRCLE, circle, hostile_scale, hostile_up);
     vlScene();
-    vlcamera c = camera();
+    vlcamera c = flt_camera();
     vlCamera(&c);
     vlImage((vlstring)img, 1, 4, 4);
     vlAmbient(1, 1, 1, .3);
@@ -180,10 +163,10 @@ static void hostile_scene(const how *h, vlenum render_type)
     if (vlError() != ERR_OK)
         fail_msg("%s: the scene's vlEnd: %s", current, vlErrorString(vlError()));
     vlEnd();
-    int w, hh;
-    ppm_size(img, &w, &hh);
-    if (w != 4 || hh != 4)
-        fail_msg("%s: no 4 x 4 image (%d x %d)", current, w, hh);
+    rt_img im;
+    if (!rt_read(img, &im) || im.c != 3 || im.w != 4 || im.h != 4)
+        fail_msg("%s: no 4 x 4 PPM (%d x %d, %d channels)", current, im.w, im.h, im.c);
+    rt_free(&im);
     size_t n;
     char *b = vlt_read_file(vox, &n);
     if (!b || n < 12 * 10 * 2)
@@ -224,7 +207,7 @@ static void test_opacity_clamped(void **state)
             CASE("opacity outside [0,1]");
             vlInit();
             vlScene();
-            vlcamera c = camera();
+            vlcamera c = flt_camera();
             vlCamera(&c);
             vlImage((vlstring)path, 1, 4, 4);
             vlAmbient(1, 1, 1, 1);
@@ -363,8 +346,7 @@ static void test_sizes(void **state)
     }
     /* cells are a hint: a huge count is valid and must not cost its cube */
     vlvector ffd[4][4][4];
-    for (int i = 0; i < 64; i++)
-        vl_v3_set(ffd[i / 16][i / 4 % 4][i % 4], i / 16 / 3., i / 4 % 4 / 3., i % 4 / 3.);
+    flt_grid(ffd, 0);
     EXPECT(vlFreeForm(ffd, INT_MAX), ERR_OK);
     EXPECT(vlEnd(), ERR_OK);
     vlEnd();
@@ -401,13 +383,6 @@ static void null_fn(vlvector p, void *misc)
     in_fn[2] = vlError();
     vlSet(VL_O, .5);
     in_fn[3] = vlError();
-}
-
-static void nop_fn(vlvector p, void *misc)
-{
-    (void)p;
-    (void)misc;
-    vlSet(VL_O, .5);
 }
 
 static void test_null(void **state)
@@ -462,7 +437,6 @@ static void test_null(void **state)
     vlEnd();
     assert_non_null(vlErrorString(200));
     assert_non_null(vlErrorString(ERR_PVM + 1));
-    (void)nop_fn;
     alarm(0);
 }
 
@@ -494,13 +468,13 @@ static void test_numbers(void **state)
     vlScene();
     for (size_t i = 0; i < 3; i++) {
         double b = bad[i];
-        vlcamera c = camera();
+        vlcamera c = flt_camera();
         c.vrp[1] = b;
         EXPECT(vlCamera(&c), ERR_BADPARAMS);
-        c = camera();
+        c = flt_camera();
         c.distance = b;
         EXPECT(vlCamera(&c), ERR_BADPARAMS);
-        c = camera();
+        c = flt_camera();
         c.viewport[1] = b;
         EXPECT(vlCamera(&c), ERR_BADPARAMS);
         EXPECT(vlStepSize(b, 1), ERR_BADPARAMS);
@@ -535,8 +509,7 @@ static void test_numbers(void **state)
         EXPECT(vlLathe(VL_O, 1, b, VL_TRUE), ERR_BADPARAMS);
         EXPECT(vlSurface(VL_F, b), ERR_BADPARAMS);
         vlvector ffd[4][4][4];
-        for (int k = 0; k < 64; k++)
-            vl_v3_set(ffd[k / 16][k / 4 % 4][k % 4], k / 16 / 3., k / 4 % 4 / 3., k % 4 / 3.);
+        flt_grid(ffd, 0);
         ffd[1][2][3][1] = b;
         EXPECT(vlFreeForm(ffd, 4), ERR_BADPARAMS);
         /* a constant may be anything; it is what the field is */
@@ -552,7 +525,7 @@ static void test_numbers(void **state)
         snprintf(name, sizeof name, "an object scaled by %g", scales[i]);
         CASE(name);
         vlScene();
-        vlcamera c = camera();
+        vlcamera c = flt_camera();
         vlCamera(&c);
         vlImage((vlstring)vlt_path("scale.ppm"), 1, 2, 2);
         vlStepSize(1e300, 1e300);                        /* few samples whatever the size */
@@ -571,7 +544,7 @@ static void test_numbers(void **state)
         snprintf(name, sizeof name, "a camera and an object at %g", far[i]);
         CASE(name);
         vlScene();
-        vlcamera c = camera();
+        vlcamera c = flt_camera();
         c.vrp[2] = far[i];
         c.lookat[2] = far[i] / 2 + 1;
         vlCamera(&c);
@@ -605,7 +578,7 @@ static void test_numbers(void **state)
                      ortho ? "an orthographic" : "a perspective", views[i][0], views[i][1], views[i][2]);
             CASE(name);
             vlScene();
-            vlcamera c = camera();
+            vlcamera c = flt_camera();
             c.type = ortho ? VL_ORTHOGRAPHIC : VL_PERSPECTIVE;
             c.viewport[0] = c.viewport[1] = views[i][1];
             c.distance = views[i][2];
@@ -625,7 +598,7 @@ static void test_numbers(void **state)
     /* a camera whose lookat - vrp overflows (each finite) */
     CASE("a camera from -DBL_MAX to DBL_MAX");
     vlScene();
-    vlcamera c = camera();
+    vlcamera c = flt_camera();
     vl_v3_set(c.vrp, 0, 0, -DBL_MAX);
     vl_v3_set(c.lookat, 0, 0, DBL_MAX);
     vlCamera(&c);
@@ -650,7 +623,7 @@ static void test_deep_nesting(void **state)
     CASE("400 nested objects");
     vlInit();
     vlScene();
-    vlcamera c = camera();
+    vlcamera c = flt_camera();
     vlCamera(&c);
     vlImage((vlstring)vlt_path("deep.ppm"), 1, 2, 2);
     vlStepSize(1e300, 1e300);

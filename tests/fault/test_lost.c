@@ -20,7 +20,6 @@
  * render texture.  Then the success case: the earlier file is replaced by
  * the complete new one, with the mode of a new file (0666 less umask).
  */
-#include <dirent.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -44,7 +43,7 @@ static vlenum scene_writing(int what, const char *path)
 {
     vlInit();
     vlScene();
-    vlcamera c = {{0, 0, -20}, {0, 0, 0}, {0, 1, 0}, 1, {.8, .8}, VL_PERSPECTIVE};
+    vlcamera c = flt_camera();
     vlCamera(&c);
     /* when the image is not the output tested it is small enough to be
      * written under the file size limit */
@@ -72,18 +71,6 @@ static vlenum scene_writing(int what, const char *path)
     return e;
 }
 
-/* No temporary file in folder dir. */
-static void no_temporaries(const char *dir)
-{
-    DIR *d = opendir(dir);
-    struct dirent *e;
-    while (d && (e = readdir(d)) != NULL)
-        if (strstr(e->d_name, ".tmp"))
-            fail_msg("a temporary file was left in %s: %s", dir, e->d_name);
-    if (d)
-        closedir(d);
-}
-
 static const struct { const char *name; int what; } outputs[] = {
     {"lost.ppm", OUT_IMAGE}, {"lost.pgm", OUT_IMAGE}, {"lost.png", OUT_IMAGE},
     {"lost.bmp", OUT_IMAGE}, {"lost.vlb", OUT_VOXELS}, {"lost-tex.pgm", OUT_TEXTURE},
@@ -108,7 +95,7 @@ static void test_file_size_limit(void **state)
                      vlErrorString(e));
         if (!flt_file_is(path, earlier, sizeof earlier - 1))
             fail_msg("%s: the earlier file was changed by a write that failed", outputs[i].name);
-        no_temporaries(vlt_dir());
+        flt_no_temporaries(vlt_dir());
     }
     signal(SIGXFSZ, SIG_DFL);
 }
@@ -130,7 +117,7 @@ static void test_target_is_a_folder(void **state)
         assert_int_equal(stat(path, &st), 0);
         assert_true(S_ISDIR(st.st_mode));
         assert_true(flt_file_is(inside, earlier, sizeof earlier - 1));
-        no_temporaries(vlt_dir());
+        flt_no_temporaries(vlt_dir());
         remove(inside);
         rmdir(path);
     }
@@ -176,7 +163,7 @@ static void outputs_fail_in(const char *dir, const char *why)
             fail_msg("%s in %s: the scene's vlEnd gave %s", outputs[i].name, why, vlErrorString(e));
         if (!flt_file_is(path, earlier, sizeof earlier - 1))
             fail_msg("%s in %s: the earlier file was changed by a write that failed", outputs[i].name, why);
-        no_temporaries(dir);
+        flt_no_temporaries(dir);
     }
 }
 
@@ -270,7 +257,7 @@ static void test_failed_voxelisation_keeps_the_image(void **state)
         fail_msg("the image beside a failed voxelisation is neither the earlier file nor a whole new one "
                  "(%zu bytes)", n);
     assert_true(flt_file_is(vox, earlier, sizeof earlier - 1));
-    no_temporaries(vlt_dir());
+    flt_no_temporaries(vlt_dir());
 }
 
 /* When the write succeeds, the earlier file is replaced whole, and the new
@@ -297,7 +284,7 @@ static void test_success_replaces(void **state)
         if ((st.st_mode & 0777) != 0644)
             fail_msg("%s: mode %o, not 0644 (0666 less the umask 022)", outputs[i].name,
                      (unsigned)(st.st_mode & 0777));
-        no_temporaries(vlt_dir());
+        flt_no_temporaries(vlt_dir());
     }
     umask(mask);
 }

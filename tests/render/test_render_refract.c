@@ -48,7 +48,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "testutil.h"
+#include "rtest.h"
+#include "util/util.h"
 
 #define R 20.0                    /* the sphere's radius */
 #define BOX (1.25 * R)            /* half the side of its box */
@@ -58,7 +59,7 @@
 #define PX 96                     /* image width and height, pixels */
 #define WIN (2.4 * R)             /* view window, world units */
 #define TOL 0.01
-#define RT_AREA (3.14159265358979 * (R * PX / WIN) * (R * PX / WIN))   /* pixels the sphere covers */
+#define DISC (RT_PI * (R * PX / WIN) * (R * PX / WIN))   /* pixels the sphere covers */
 
 /* A scene: the sphere's index, or the bubble's glass, and the box. */
 typedef struct scene {
@@ -114,13 +115,11 @@ static void render(const char *file, scene *sc)
     vlEnd();
 }
 
-static double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
 /* Direction d (unit) refracted from index n1 into n2 across a surface of
  * unit normal m (either side); 0 for total internal reflection. */
 static int snell(double d[3], const double m[3], double n1, double n2)
 {
-    double c = -dot(m, d), s = 1, eta = n1 / n2;
+    double c = -vl_v3_dot(m, d), s = 1, eta = n1 / n2;
     if (c < 0) {
         c = -c;
         s = -1;
@@ -144,13 +143,13 @@ static int landing(const scene *sc, double x, double y, double q[2], int *tir)
         o[2] = -sqrt(R * R - h2);                   /* where it meets the sphere */
         for (int i = 0; i < 3; i++)
             m[i] = o[i] / R;
-        double c = dot(d, m);
+        double c = vl_v3_dot(d, m);
         if (!snell(d, m, n_out, n_in)) {
             for (int i = 0; i < 3; i++)
                 d[i] -= 2 * c * m[i];               /* mirrored, stays outside */
             *tir = 1;
         } else {
-            double s = -2 * dot(o, d);              /* the chord */
+            double s = -2 * vl_v3_dot(o, d);        /* the chord */
             for (int i = 0; i < 3; i++)
                 o[i] += s * d[i];
             for (int i = 0; i < 3; i++)
@@ -233,7 +232,7 @@ static void sphere(double n)
     scene sc = {n, 0, BOX, BOX, BOX};
     snprintf(name, sizeof name, "sphere-%g.pfm", n);
     outcome r = compare(&sc, name);
-    assert_true(r.in_sphere > 0.8 * RT_AREA);      /* most of the sphere is compared */
+    assert_true(r.in_sphere > 0.8 * DISC);         /* most of the sphere is compared */
     assert_true(r.worst < TOL);
 }
 
@@ -254,7 +253,7 @@ static void test_bubble_tir(void **state)
     (void)state;
     scene sc = {1.5, 1, 3 * R, 3 * R, BOX};
     outcome r = compare(&sc, "bubble.pfm");
-    assert_true(r.in_sphere > 0.25 * RT_AREA);   /* the rest leave too steeply */
+    assert_true(r.in_sphere > 0.25 * DISC);        /* the rest leave too steeply */
     assert_true(r.tir > 100);                       /* the rim: h > 0.93 R */
     assert_true(r.worst < TOL);
 }

@@ -28,8 +28,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "testutil.h"
-#include "vlu.h"
+#include "fault/fault.h"
+#include "render/rtest.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define SOAK_ASAN 1
@@ -59,30 +59,21 @@ static long rss_bytes(void)
     return resident * sysconf(_SC_PAGESIZE);
 }
 
-static long heap_bytes(void)
-{
-    malloc_trim(0);
-    struct mallinfo2 m = mallinfo2();
-    return (long)(m.uordblks + m.hblkhd);
-}
-
 static char vol[700], img[700];
 
 static void inputs(void)
 {
     snprintf(vol, sizeof vol, "%s", vlt_path("soak.vlb"));
     snprintf(img, sizeof img, "%s", vlt_path("soak.ppm"));
-    FILE *f = fopen(vol, "wb");
-    assert_non_null(f);
-    fprintf(f, "VLIB.1\n8 8 8\n1\nuint8\nlittle\n1 1 1\n0 255\n0 1\n");
+    unsigned char ball[8 * 8 * 8];
     for (int k = 0; k < 8; k++)
         for (int j = 0; j < 8; j++)
             for (int i = 0; i < 8; i++) {
                 double x = (i - 3.5) / 4, y = (j - 3.5) / 4, z = (k - 3.5) / 4;
-                fputc((int)fmax(0, 255 * (1 - sqrt(x * x + y * y + z * z))), f);
+                ball[(k * 8 + j) * 8 + i] = (unsigned char)fmax(0, 255 * (1 - sqrt(x * x + y * y + z * z)));
             }
-    assert_int_equal(fclose(f), 0);
-    f = fopen(img, "wb");
+    assert_true(rt_write_vlb(vol, 8, 8, 8, ball));
+    FILE *f = fopen(img, "wb");
     assert_non_null(f);
     fprintf(f, "P6\n4 4\n255\n");
     for (int i = 0; i < 48; i++)
@@ -205,7 +196,8 @@ static int soak(size_t leak)
             kept[s] = malloc(leak);
         int m = MARK(s);
         if (m >= 0) {
-            heap[m] = heap_bytes();
+            malloc_trim(0);                     /* free memory back to the system, then measure */
+            heap[m] = (long)flt_heap();
             rss[m] = rss_bytes();
         }
     }
