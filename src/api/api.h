@@ -120,7 +120,7 @@ int vla_enter(vla_cmd cmd);
 /* Record the outcome of a command: vla_ok sets ERR_OK; vla_fail sets code
  * and with VL_DEBUG prints "<code> in <command>: <reason>".  vla_fail
  * returns 0 so a check reads `return (void)vla_fail(...)`. */
-void vla_ok(void);
+static inline void vla_ok(void) { vla_tls.error = ERR_OK; }
 int vla_fail(vla_cmd cmd, vlenum code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 

@@ -43,8 +43,6 @@ int vla_enter(vla_cmd cmd)
     return 1;
 }
 
-void vla_ok(void) { vla_tls.error = ERR_OK; }
-
 int vla_fail(vla_cmd cmd, vlenum code, const char *fmt, ...)
 {
     vla_tls.error = code;

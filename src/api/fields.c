@@ -75,17 +75,20 @@ static vlp_op make_op(vlp_kind kind, vlint fields)
 
 VL_API void vlSet(vlint fields, vlfloat c)
 {
-    VLA_ENTER(vlSet);
-    CHECK_FIELDS(vlSet, fields);
     if (vla_tls.place == VLA_FIELDFN) {
         /* the command field functions call most, once a sample: straight
-         * into the sample, without an op (a constant does not read p) */
+         * into the sample, without an op (a constant does not read p).
+         * vla_enter has nothing to check here: a field function runs only
+         * while the library is live, and vlSet's scope holds it. */
+        CHECK_FIELDS(vlSet, fields);
         if (fn_may_set(VLA_vlSet, fields)) {
             vlp_set(vla_tls.sample, fields, c);
             vla_ok();
         }
         return;
     }
+    VLA_ENTER(vlSet);
+    CHECK_FIELDS(vlSet, fields);
     vlp_op op = make_op(VLP_SET, fields);
     op.c = c;
     emit(VLA_vlSet, &op);

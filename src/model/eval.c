@@ -17,11 +17,18 @@
 #include "model/eval.h"
 #include "model/plan.h"
 
+/* Whether p lies in the box elo .. ehi (bounds with VLS_EPS to spare). */
+static inline int within(const double p[3], const double elo[3], const double ehi[3])
+{
+    return p[0] >= elo[0] && p[0] <= ehi[0] && p[1] >= elo[1] && p[1] <= ehi[1] &&
+           p[2] >= elo[2] && p[2] <= ehi[2];
+}
+
 static inline int inside(const double p[3], const double lo[3], const double hi[3])
 {
-    const double eps = 1e-9;
-    return p[0] >= lo[0] - eps && p[0] <= hi[0] + eps && p[1] >= lo[1] - eps &&
-           p[1] <= hi[1] + eps && p[2] >= lo[2] - eps && p[2] <= hi[2] + eps;
+    double elo[3] = {lo[0] - VLS_EPS, lo[1] - VLS_EPS, lo[2] - VLS_EPS};
+    double ehi[3] = {hi[0] + VLS_EPS, hi[1] + VLS_EPS, hi[2] + VLS_EPS};
+    return within(p, elo, ehi);
 }
 
 /* Run a user callback as `place` for sample s: the thread's current sample
@@ -86,21 +93,25 @@ static void sample_init(vlp_sample *s, const vls_object *o)
  * empty sample.  Without free-form deformations and spatial transfer
  * functions the chain is p = q and its boundary test is the region test
  * (the region is then the boundary box), so it is not run. */
-static int locate(vlp_sample *s, const vls_object *o, const double x[3], int raw)
+static inline __attribute__((always_inline)) int locate(vlp_sample *s, const vls_object *o,
+                                                        const double x[3], int raw)
 {
     sample_init(s, o);
     s->raw = raw;
-    vl_v3_copy(s->x, x);
-    const double(*m)[4] = o->inv.m;
-    for (int i = 0; i < 3; i++)   /* vl_mat_point less its copy (x is not q): the hottest line */
-        s->q[i] = m[i][0] * x[0] + m[i][1] * x[1] + m[i][2] * x[2] + m[i][3];
-    vl_v3_copy(s->p, s->q);
-    if (raw || (inside(s->q, o->dlo, o->dhi) &&
+    /* vl_mat_point less its copy (x is not q), written out: the hottest lines */
+    const double(*m)[4] = o->inv.m, x0 = x[0], x1 = x[1], x2 = x[2];
+    s->x[0] = x0, s->x[1] = x1, s->x[2] = x2;
+    s->p[0] = s->q[0] = m[0][0] * x0 + m[0][1] * x1 + m[0][2] * x2 + m[0][3];
+    s->p[1] = s->q[1] = m[1][0] * x0 + m[1][1] * x1 + m[1][2] * x2 + m[1][3];
+    s->p[2] = s->q[2] = m[2][0] * x0 + m[2][1] * x1 + m[2][2] * x2 + m[2][3];
+    if (raw || (within(s->q, o->elo, o->ehi) &&
                 ((!o->n_ffd && !o->n_stf) || deform(o, s->q, s->p, s))))
         return 1;
     s->empty = 1;
     return 0;
 }
+
+static inline void exec_op(vlp_sample *s, const vlp_op *op);
 
 static void run_plan(vlp_sample *s, int end, const vlp_plan_bits *plan)
 {
@@ -108,16 +119,16 @@ static void run_plan(vlp_sample *s, int end, const vlp_plan_bits *plan)
     for (int i = 0; i < end; i++)
         if (vlp_plan_has(plan, i)) {
             s->pc = i;
-            vlp_exec(s, &o->ops[i]);
+            exec_op(s, &o->ops[i]);
         }
 }
 
-static void run_list(vlp_sample *s, const vlp_oplist *l)
+static inline __attribute__((always_inline)) void run_list(vlp_sample *s, const vlp_oplist *l)
 {
     const vlp_op *ops = s->obj->ops;
     for (int k = 0; k < l->n; k++) {
         s->pc = l->op[k];
-        vlp_exec(s, &ops[s->pc]);
+        exec_op(s, &ops[s->pc]);
     }
 }
 
@@ -177,21 +188,20 @@ static void prefix_at(vlp_sample *t, const vlp_sample *s, const double x[3], int
 
 /* ---- the ops ------------------------------------------------------------- */
 
+/* vlp_set, with src the op that set F (a dataset's, whose gradient
+ * vlEstimateNormal may use) or NULL. */
 static void set_fields(vlp_sample *s, int fields, double v, const vlp_op *src)
 {
-    for (unsigned b = (unsigned)fields & VLS_ALLFIELDS; b; b &= b - 1)
-        s->f[__builtin_ctz(b)] = v;   /* the named fields only: one pass for one field */
-    if (!(fields & VL_F))
+    vlp_set(s, fields, v);
+    if (!(fields & VL_F) || !src)
         return;
     const vls_object *o = s->obj;
-    if (src && !(src >= o->ops && src < o->ops + o->n_ops)) {
+    if (!(src >= o->ops && src < o->ops + o->n_ops)) {
         s->fsrc_copy = *src;   /* a field function's op lives on its caller's stack */
         src = &s->fsrc_copy;
     }
     s->fsrc = src;
 }
-
-void vlp_set(vlp_sample *s, int fields, double v) { set_fields(s, fields, v, NULL); }
 
 /* frac for vlTile, with the periods closed at the top: a positive whole
  * x maps to 1, so tiling by 1 leaves the domain [0,1] as it is. */
@@ -261,9 +271,9 @@ static void exec_estimate(vlp_sample *s)
     }
 }
 
-/* The ops that call the user (out of line, so that the dispatch below
- * stays small for the ops a sample runs most). */
-static __attribute__((noinline)) void exec_function(vlp_sample *s, const vlp_op *op)
+/* The ops that call the user: a field function inline (most programs run
+ * one at every sample), a normal function out of line. */
+static inline void exec_function(vlp_sample *s, const vlp_op *op)
 {
     /* a copy (API.md vlFunction); the commands the function calls read
      * it, so moving p moves them (chapter 8.6.7) and nothing else */
@@ -286,7 +296,8 @@ static __attribute__((noinline)) void exec_normal(vlp_sample *s, const vlp_op *o
     VLP_CALLBACK(VLA_NORMALFN, s, op->nfn(s->n, p, op->misc));
 }
 
-void vlp_exec(vlp_sample *s, const vlp_op *op)
+/* One op on sample s: vlp_exec, inline in the program's loops. */
+static inline __attribute__((always_inline)) void exec_op(vlp_sample *s, const vlp_op *op)
 {
     switch (op->kind) {
     case VLP_SET:
@@ -298,16 +309,16 @@ void vlp_exec(vlp_sample *s, const vlp_op *op)
         break;
     }
     case VLP_MAP:
-        set_fields(s, op->fields, vlp_map_value(op->map, op->j, s->f[op->src]), NULL);
+        vlp_set(s, op->fields, vlp_map_value(op->map, op->j, s->f[op->src]));
         break;
     case VLP_LATHE:
-        set_fields(s, op->fields, vlp_lathe_value(op, s->p), NULL);
+        vlp_set(s, op->fields, vlp_lathe_value(op, s->p));
         break;
     case VLP_SWEEP:
-        set_fields(s, op->fields, vlp_sweep_value(op, s->p), NULL);
+        vlp_set(s, op->fields, vlp_sweep_value(op, s->p));
         break;
     case VLP_TEXTURE:
-        set_fields(s, op->fields, vlp_texture_value(op, s->p), NULL);
+        vlp_set(s, op->fields, vlp_texture_value(op, s->p));
         break;
     case VLP_TILE:
         exec_tile(s, op);
@@ -326,6 +337,8 @@ void vlp_exec(vlp_sample *s, const vlp_op *op)
         break;
     }
 }
+
+void vlp_exec(vlp_sample *s, const vlp_op *op) { exec_op(s, op); }
 
 /* ---- children, projection, fields at a point ---------------------------- */
 

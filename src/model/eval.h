@@ -63,8 +63,15 @@ void vlp_eval_more(vlp_sample *s, int had, int need);
 /* Run one op at once on the current sample (a command called from a field
  * function): the same code as a recorded op. */
 void vlp_exec(vlp_sample *s, const vlp_op *op);
-/* The fields of s in `fields` (bits of VL_O..VL_F) set to v: vlSet's op. */
-void vlp_set(vlp_sample *s, int fields, double v);
+/* The fields of s in `fields` (bits of VL_O..VL_F) set to v: vlSet's op,
+ * inline as field functions call it once a sample. */
+static inline void vlp_set(vlp_sample *s, int fields, double v)
+{
+    for (unsigned b = (unsigned)fields & VLS_ALLFIELDS; b; b &= b - 1)
+        s->f[__builtin_ctz(b)] = v;   /* the named fields only: one pass for one field */
+    if (fields & VL_F)
+        s->fsrc = NULL;   /* F is no dataset's: its gradient is not one */
+}
 
 /* Child i of the sample's object, evaluated (and cached) for `need`. */
 const vlp_child *vlp_child_eval(vlp_sample *s, int i, int need);
@@ -82,8 +89,33 @@ double vlp_lathe_value(const vlp_op *op, const double p[3]);
 double vlp_sweep_value(const vlp_op *op, const double p[3]);
 double vlp_texture_value(const vlp_op *op, const double p[3]);
 
-/* Transfer function: component j of mapping m at x (mapping.c). */
-double vlp_map_value(const vls_mapping *m, int j, double x);
+/* Transfer function: component j of mapping m at x (mapping.c makes the
+ * mappings; inline, as each sample of a mapped field reads one). */
+static inline double vlp_map_value(const vls_mapping *m, int j, double x)
+{
+    int n = m->n, k = m->k;
+    const double *xs = m->x, *v = m->v;
+    if (x != x)
+        return 0;   /* NaN lies in no range */
+    if (x >= xs[n - 1])
+        return v[(size_t)(n - 1) * (size_t)k + (size_t)j];
+    if (x < xs[0])
+        return m->type == VL_RAMP ? v[j] : 0;
+    int lo = 0, hi = n - 1;   /* xs[lo] <= x < xs[hi] */
+    while (hi - lo > 1) {
+        int mid = lo + (hi - lo) / 2;
+        if (xs[mid] <= x)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double a = v[(size_t)lo * (size_t)k + (size_t)j];
+    if (m->type == VL_LOOKUP)
+        return a;
+    double b = v[(size_t)(lo + 1) * (size_t)k + (size_t)j];
+    return a + (x - xs[lo]) / (xs[lo + 1] - xs[lo]) * (b - a);
+}
+
 
 /* Inverse of free-form deformation d: the u in [0,1]^3 with B(u) = q;
  * 0 when q is not in the deformed domain (ffd.c). */

@@ -83,32 +83,6 @@ typedef struct vlp_fast {
     size_t n_fine;                  /* its units that are 1 */
 } vlp_fast;
 
-/* Component j of mapping m at x (mapping.c's vlp_map_value, inline). */
-static inline double vlp_map_eval(const vls_mapping *m, int j, double x)
-{
-    int n = m->n, k = m->k;
-    const double *xs = m->x, *v = m->v;
-    if (x != x)
-        return 0;   /* NaN lies in no range */
-    if (x >= xs[n - 1])
-        return v[(size_t)(n - 1) * (size_t)k + (size_t)j];
-    if (x < xs[0])
-        return m->type == VL_RAMP ? v[j] : 0;
-    int lo = 0, hi = n - 1;   /* xs[lo] <= x < xs[hi] */
-    while (hi - lo > 1) {
-        int mid = lo + (hi - lo) / 2;
-        if (xs[mid] <= x)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    double a = v[(size_t)lo * (size_t)k + (size_t)j];
-    if (m->type == VL_LOOKUP)
-        return a;
-    double b = v[(size_t)(lo + 1) * (size_t)k + (size_t)j];
-    return a + (x - xs[lo]) / (xs[lo + 1] - xs[lo]) * (b - a);
-}
-
 /* The fast form of top-level object o's program, or NULL when the program
  * is not of that shape, VL_NOFAST is set, or memory runs out (the general
  * evaluator serves then: the image is the same).  Called by vlp_analyse on

@@ -17,7 +17,7 @@
  * be finite and differ from every other (0 and -0 are the same input).
  * A NaN input lies in no range and gives 0 for both types.  Knots are
  * found by binary search (256-entry tables are common); nothing is
- * allocated per call.  The evaluation itself is vlp_map_eval (fast.h),
+ * allocated per call.  The evaluation itself is vlp_map_value (eval.h),
  * inline so that the renderer's fast path runs the same arithmetic.
  */
 #include <math.h>
@@ -27,8 +27,6 @@
 #include "model/eval.h"
 #include "model/fast.h"
 #include "model/sweep.h"
-
-double vlp_map_value(const vls_mapping *m, int j, double x) { return vlp_map_eval(m, j, x); }
 
 /* A record's key for sorting: its x and where it sits in the user's data. */
 typedef struct knot { double x; int rec; } knot;

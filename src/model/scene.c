@@ -16,8 +16,6 @@ int vls_field_index(vlint field)
     return -1;
 }
 
-int vls_fields_valid(vlint fields) { return fields > 0 && !(fields & ~VLS_ALLFIELDS); }
-
 /* ---- resources ---------------------------------------------------------- */
 
 void *vls_res_find(const vls_resources *r, int kind, int id)
@@ -165,6 +163,10 @@ static void object_region(vls_object *o)
                 o->dhi[a] = fmax(o->dhi[a], c[a]);
             }
         }
+    }
+    for (int a = 0; a < 3; a++) {
+        o->elo[a] = o->dlo[a] - VLS_EPS;
+        o->ehi[a] = o->dhi[a] + VLS_EPS;
     }
 }
 

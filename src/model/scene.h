@@ -16,13 +16,19 @@
 
 #define VLS_NFIELDS 10
 #define VLS_ALLFIELDS 0x3ff
+/* How far past its region or boundary a point still lies in it (the
+ * evaluator's tests): room for the rounding of the world -> object map. */
+#define VLS_EPS 1e-9
 #define VLS_NORMAL 0x400              /* the normal, as an eleventh "field" bit */
 #define VLS_ALLTOGGLES 0x3ff
 
 /* Index 0..9 of a single field bit; -1 when `field` is not exactly one field. */
 int vls_field_index(vlint field);
 /* Whether `fields` names at least one field and nothing else. */
-int vls_fields_valid(vlint fields);
+static inline int vls_fields_valid(vlint fields)
+{
+    return fields > 0 && !(fields & ~VLS_ALLFIELDS);
+}
 
 /* ---- resources: datasets, mappings, trajectories (separate id spaces) ---- */
 
@@ -92,6 +98,7 @@ typedef struct vls_object {
     vl_mat4 m, inv;                   /* object -> world and back (vls_prepare) */
     double lo[3], hi[3];              /* world box of the sampled region */
     double dlo[3], dhi[3];            /* object-space region sampled (boundary, FFD) */
+    double elo[3], ehi[3];            /* the same with VLS_EPS to spare */
     vls_settings set;
     struct vlp_op *ops;               /* the field program, in call order */
     int n_ops, cap_ops;

@@ -755,7 +755,7 @@ static inline double opacity_at(const vlp_fast *f, double v)
 {
     const vlp_fnode *on = &f->nodes[f->field[0]];
     if (on->kind == VLP_FN_MAP && f->nodes[on->src].kind == VLP_FN_VALUE)
-        return vlp_map_eval(on->map, on->j, v);
+        return vlp_map_value(on->map, on->j, v);
     return vlp_fast_node(f, f->field[0], v);
 }
 

@@ -528,7 +528,8 @@ static void march_one(path *p, vlr_stream *s)
         double x[3];
         vlp_sample smp;
         vl_v3_madd(x, p->r.o, p->r.d, s->t);
-        if (vlp_eval_world(&smp, ob->o, x, need))
+        /* dvr's first test, inline: most samples of most rays are clear */
+        if (vlp_eval_world(&smp, ob->o, x, need) && smp.f[0] > 0)
             dvr(p, ob, &smp, need, x);
         if (p->a >= VLR_OPAQUE)
             return;
