@@ -263,7 +263,7 @@ static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
         vlt_skip(1);
         return ERR_INSUFFICIENTMEMORY;
     }
-    unsigned char *px = vl_calloc(n, 1);
+    unsigned char *px = vl_calloc_lines(n, 1);   /* the workers write it: tiles.c */
     if (!px) {
         snprintf(why, VLI_WHY, "no memory for a %d x %d image", s->w, s->h);
         vlt_skip(1);

@@ -3,7 +3,7 @@
  * progress bar.
  *
  * Design:
- *  1. A job's pixel rectangle is cut into VLR_TILE x VLR_TILE tiles,
+ *  1. A job's pixel rectangle is cut into VLR_TILE_W x VLR_TILE_H tiles,
  *     numbered row by row (the last row and column may be smaller).
  *  2. One atomic counter hands out tile numbers: a worker takes the next
  *     number, renders that tile, and comes back until the numbers run out.
@@ -34,7 +34,11 @@
 
 #include "render/trace.h"
 
-#define VLR_TILE 16
+/* 64 x 4 pixels: a row of a tile of 8-bit RGB is three whole cache lines
+ * (where the image's rows are: render.c aligns it), so two workers never
+ * write one line, and a tile's rays still lie close together. */
+#define VLR_TILE_W 64
+#define VLR_TILE_H 4
 #define VLR_BAR 30
 
 typedef struct queue {
@@ -85,9 +89,9 @@ static void *work(void *arg)
             int k = atomic_fetch_add(&q->next, 1);
             if (k >= q->n)
                 break;
-            int x0 = j->x0 + (k % q->tx) * VLR_TILE, y0 = j->y0 + (k / q->tx) * VLR_TILE;
-            int x1 = x0 + VLR_TILE < j->x1 ? x0 + VLR_TILE : j->x1;
-            int y1 = y0 + VLR_TILE < j->y1 ? y0 + VLR_TILE : j->y1;
+            int x0 = j->x0 + (k % q->tx) * VLR_TILE_W, y0 = j->y0 + (k / q->tx) * VLR_TILE_H;
+            int x1 = x0 + VLR_TILE_W < j->x1 ? x0 + VLR_TILE_W : j->x1;
+            int y1 = y0 + VLR_TILE_H < j->y1 ? y0 + VLR_TILE_H : j->y1;
             j->tile(j->arg, &w, x0, y0, x1, y1);
             progress(q, atomic_fetch_add(&q->done, 1) + 1);
         }
@@ -101,8 +105,8 @@ vlenum vlr_run(const vlr_job *job)
     if (job->x1 <= job->x0 || job->y1 <= job->y0)
         return ERR_OK;
     queue q = {.job = job};
-    q.tx = (job->x1 - job->x0 + VLR_TILE - 1) / VLR_TILE;
-    q.n = q.tx * ((job->y1 - job->y0 + VLR_TILE - 1) / VLR_TILE);
+    q.tx = (job->x1 - job->x0 + VLR_TILE_W - 1) / VLR_TILE_W;
+    q.n = q.tx * ((job->y1 - job->y0 + VLR_TILE_H - 1) / VLR_TILE_H);
     atomic_init(&q.next, 0);
     atomic_init(&q.done, 0);
     q.tty = isatty(STDERR_FILENO);

@@ -102,9 +102,9 @@ int vlr_worker_init(vlr_worker *w, const vlr_ctx *c)
 {
     size_t lv = (size_t)c->levels;
     w->c = c;
-    w->streams = vl_calloc(lv * (size_t)(c->n_objs > 0 ? c->n_objs : 1), sizeof *w->streams);
-    w->gprev = vl_calloc(lv * (size_t)(c->sum_surf > 0 ? c->sum_surf : 1), sizeof *w->gprev);
-    w->cross = vl_calloc(lv * (size_t)(c->max_surf > 0 ? c->max_surf : 1), sizeof *w->cross);
+    w->streams = vl_calloc_lines(lv * (size_t)(c->n_objs > 0 ? c->n_objs : 1), sizeof *w->streams);
+    w->gprev = vl_calloc_lines(lv * (size_t)(c->sum_surf > 0 ? c->sum_surf : 1), sizeof *w->gprev);
+    w->cross = vl_calloc_lines(lv * (size_t)(c->max_surf > 0 ? c->max_surf : 1), sizeof *w->cross);
     if (!w->streams || !w->gprev || !w->cross) {
         vlr_worker_free(w);
         return 0;
