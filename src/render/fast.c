@@ -40,8 +40,8 @@
  *      greatest value so far, nor below another of the eight, by more
  *      than the float error; an earlier one, where the opacity has flat
  *      pieces) are evaluated in double.
- * VL_NOFAST=simd leaves the scan out, VL_NOFAST=map the view map (tests
- * compare them).
+ * VL_NOFAST=simd leaves the scan and the SSE2 placing out, VL_NOFAST=map
+ * the view map (tests compare them).
  * (Tried and dropped, as they did not pay here: the same scan for DVR
  * (the cell bits serve better); the gradient from six float
  * interpolations at once; macro cells of 4 (a longer walk); a byte per
@@ -68,6 +68,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "model/plan.h"
 #include "render/fast.h"
@@ -89,7 +92,8 @@ static void scan_setup(vlr_fast *fa)
     const char *off = getenv("VL_NOFAST");
     vlr_scan *sc = &fa->scan;
     fa->simd_mip = 0;
-    if (!vlr_simd_ok() || pf->nn || (off && !strcmp(off, "simd")))
+    fa->pair = !(off && !strcmp(off, "simd"));
+    if (!vlr_simd_ok() || pf->nn || !fa->pair)
         return;
     for (int a = 0; a < 3; a++) {
         if (pf->dim[a] > VLR_SIMD_DIM)
@@ -150,6 +154,7 @@ void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
         fa->n[a] = n;
         fa->hi[a] = n - 1;
         fa->cmax[a] = n > 1 ? n - 2 : 0;
+        fa->cmaxd[a] = fa->cmax[a];
         fa->st[a] = n > 1 ? pf->st[a] : 0;
     }
     fa->konst = 1;
@@ -632,6 +637,28 @@ static inline __attribute__((always_inline)) void place(const vlr_fast *fa, cons
                                                         long k, int nn, fsample *fs)
 {
     const vlp_fast *f = fa->pf;
+#ifdef __SSE2__
+    if (!nn && fa->pair) {
+        /* the same arithmetic, x and y as a pair: x = xs + k xd (a multiply,
+         * then an add), max(min(x, n - 1), 0) (the clamp, x being finite),
+         * the cell floor(min(x, cmax)) (cmax whole: the floor's minimum) */
+        __m128d kk = _mm_set1_pd((double)k);
+        __m128d xy = _mm_add_pd(_mm_loadu_pd(fr->xs), _mm_mul_pd(kk, _mm_loadu_pd(fr->xd)));
+        __m128d z = _mm_add_sd(_mm_load_sd(fr->xs + 2), _mm_mul_sd(kk, _mm_load_sd(fr->xd + 2)));
+        xy = _mm_max_pd(_mm_min_pd(xy, _mm_loadu_pd(fa->hi)), _mm_setzero_pd());
+        z = _mm_max_sd(_mm_min_sd(z, _mm_load_sd(fa->hi + 2)), _mm_setzero_pd());
+        __m128i cxy = _mm_cvttpd_epi32(_mm_min_pd(xy, _mm_loadu_pd(fa->cmaxd)));
+        __m128i cz = _mm_cvttpd_epi32(_mm_min_sd(z, _mm_load_sd(fa->cmaxd + 2)));
+        _mm_storeu_pd(fs->t, _mm_sub_pd(xy, _mm_cvtepi32_pd(cxy)));
+        _mm_store_sd(fs->t + 2, _mm_sub_sd(z, _mm_cvtepi32_pd(cz)));
+        int c0 = _mm_cvtsi128_si32(cxy), c1 = _mm_cvtsi128_si32(_mm_srli_si128(cxy, 4));
+        int c2 = _mm_cvtsi128_si32(cz);
+        fs->idx[0] = c0, fs->idx[1] = c1, fs->idx[2] = c2;
+        fs->off = c0 * f->st[0] + c1 * f->st[1] + c2 * f->st[2];
+        fs->cell = ((size_t)c2 * (size_t)f->cdim[1] + (size_t)c1) * (size_t)f->cdim[0] + (size_t)c0;
+        return;
+    }
+#endif
     size_t cell = 0;
     for (int a = 2; a >= 0; a--) {
         double x = clampc(fa, a, fr->xs[a] + (double)k * fr->xd[a]);

@@ -76,6 +76,8 @@ typedef struct vlr_fast {
     double f[VLS_NFIELDS];
     double hi[3];                 /* per axis: the largest voxel coordinate, n - 1 */
     int cmax[3];                  /* the last cell (n - 2; 0 when n = 1) */
+    double cmaxd[3];              /* the same, for place() */
+    int pair;                     /* place() may place x and y as a pair (SSE2) */
     int n[3];
     ptrdiff_t st[3];              /* element offset of the next voxel (0 when n = 1) */
     int simd_mip;                 /* the scan serves MIP (a non-decreasing opacity) */
