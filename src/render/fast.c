@@ -56,7 +56,12 @@
  * of the corners' differences (a sixth fewer instructions, no faster:
  * gathers are slow); placing samples without the clamps in blocks with
  * blocks on every side (2% fewer instructions); one call scanning MIP
- * batches until one has a candidate (nearly every batch has one).)
+ * batches until one has a candidate (nearly every batch has one); an
+ * AVX2 scan of the DVR cells' bits, four samples a call (the calls cost
+ * more than the scalar test, about 15 instructions a sample, saves); a
+ * table of each voxel's central differences made at close, six bytes a
+ * voxel (5% fewer instructions, no faster: its reads miss the cache the
+ * voxels' hit).)
  *
  * Which objects: DVR objects without refraction, without reflection (no
  * VL_REFLECTOBJECTS, or a specular coefficient that is never > 0) and
