@@ -116,7 +116,6 @@ static inline double vlp_map_value(const vls_mapping *m, int j, double x)
     return a + (x - xs[lo]) / (xs[lo + 1] - xs[lo]) * (b - a);
 }
 
-
 /* Inverse of free-form deformation d: the u in [0,1]^3 with B(u) = q;
  * 0 when q is not in the deformed domain (ffd.c). */
 int vlp_ffd_invert(const vls_ffd *d, const double q[3], double u[3]);
