@@ -61,7 +61,8 @@
  * more than the scalar test, about 15 instructions a sample, saves); a
  * table of each voxel's central differences made at close, six bytes a
  * voxel (5% fewer instructions, no faster: its reads miss the cache the
- * voxels' hit).)
+ * voxels' hit); the gradient's x and y components as an SSE2 pair (10%
+ * more instructions in it: making the pairs costs what they save).)
  *
  * Which objects: DVR objects without refraction, without reflection (no
  * VL_REFLECTOBJECTS, or a specular coefficient that is never > 0) and
