@@ -29,7 +29,8 @@ static char *render(const char *threads, size_t *n)
     vlInit();
     vlScene();
     vluCamera(0, 10, -120, 0, 0, 0);
-    vlImage((vlstring)out, 4.0 / 3, 64, 48);
+    /* tiles of 64 x 4 (tiles.c): whole and cut ones along both axes */
+    vlImage((vlstring)out, 150.0 / 45, 150, 45);
     vlSuperSample(2);
     vlBackground(0.1, 0.1, 0.2);
     vlAmbient(1, 1, 1, 0.3);
