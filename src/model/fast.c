@@ -52,6 +52,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "model/eval.h"
 #include "model/fast.h"
@@ -267,48 +270,100 @@ static int clear_range(const vlp_fast *f, double lo, double hi)
     return in_gap(f, a < b ? a : b, a < b ? b : a);
 }
 
-/* Slab k of the cells' transparency bits and of the fine grid.  uint8
- * data: top[lo] is the largest hi with [lo, hi] transparent (-1: none),
- * so a cell is a table lookup. */
+/* Cell n (the bits' index, in fine unit u) is clear: its bit; else its
+ * fine unit is not empty. */
+static inline void mark_cell(vlp_fast *f, size_t n, size_t u, int clear)
+{
+    if (clear)
+        f->clear[n >> 3] |= (uint8_t)(1u << (n & 7));
+    else
+        f->fine[u] = 1;
+}
+
+/* The bits' index of cell (0, j, k) and the fine grid's of its unit. */
+static void row_start(const vlp_fast *f, int j, int k, size_t *n, size_t *u)
+{
+    *n = ((size_t)k * (size_t)f->cdim[1] + (size_t)j) * (size_t)f->cdim[0];
+    *u = ((size_t)(k / VLP_FAST_FINE) * (size_t)f->fdim[1] + (size_t)(j / VLP_FAST_FINE)) *
+         (size_t)f->fdim[0];
+}
+
+#define CLEAR_RUN 512   /* columns of a row of cells taken at once */
+
+/* Row j of slab k for uint8 data: the least and greatest voxel of each
+ * column of four (rows j, j + 1 of slices k, k + 1; sixteen columns at a
+ * time with SSE2), then of each two columns side by side: a cell's eight.
+ * top[lo] is the largest hi with [lo, hi] transparent (-1: none), so a
+ * cell is then a table lookup. */
+static void clear_row_u8(vlp_fast *f, int j, int k, const int *top)
+{
+    const ptrdiff_t *st = f->st;
+    ptrdiff_t dy = f->dim[1] > 1 ? st[1] : 0, dz = f->dim[2] > 1 ? st[2] : 0;
+    int dx = f->dim[0] > 1;
+    const uint8_t *r0 = f->u8 + j * st[1] + k * st[2], *r1 = r0 + dy, *r2 = r0 + dz, *r3 = r1 + dz;
+    uint8_t lo[CLEAR_RUN + 1], hi[CLEAR_RUN + 1];
+    size_t n, u;
+    row_start(f, j, k, &n, &u);
+    for (int i0 = 0; i0 < f->cdim[0]; i0 += CLEAR_RUN) {
+        int cells = f->cdim[0] - i0 < CLEAR_RUN ? f->cdim[0] - i0 : CLEAR_RUN;
+        int cols = cells + dx, i = 0;   /* the columns of cells i0 .. i0 + cells - 1 */
+#ifdef __SSE2__
+        for (; i + 16 <= cols; i += 16) {
+            int c = i0 + i;
+            __m128i a = _mm_loadu_si128((const __m128i *)(const void *)(r0 + c));
+            __m128i b = _mm_loadu_si128((const __m128i *)(const void *)(r1 + c));
+            __m128i p = _mm_loadu_si128((const __m128i *)(const void *)(r2 + c));
+            __m128i q = _mm_loadu_si128((const __m128i *)(const void *)(r3 + c));
+            _mm_storeu_si128((__m128i *)(void *)(lo + i),
+                             _mm_min_epu8(_mm_min_epu8(a, b), _mm_min_epu8(p, q)));
+            _mm_storeu_si128((__m128i *)(void *)(hi + i),
+                             _mm_max_epu8(_mm_max_epu8(a, b), _mm_max_epu8(p, q)));
+        }
+#endif
+        for (; i < cols; i++) {
+            int c = i0 + i;
+            uint8_t a = r0[c] < r1[c] ? r0[c] : r1[c], b = r2[c] < r3[c] ? r2[c] : r3[c];
+            uint8_t p = r0[c] > r1[c] ? r0[c] : r1[c], q = r2[c] > r3[c] ? r2[c] : r3[c];
+            lo[i] = a < b ? a : b;
+            hi[i] = p > q ? p : q;
+        }
+        for (i = 0; i < cells; i++) {
+            int l = lo[i] < lo[i + dx] ? lo[i] : lo[i + dx];
+            int h = hi[i] > hi[i + dx] ? hi[i] : hi[i + dx];
+            mark_cell(f, n + (size_t)(i0 + i), u + (size_t)(i0 + i) / VLP_FAST_FINE, h <= top[l]);
+        }
+    }
+}
+
+/* Slab k of the cells' transparency bits and of the fine grid. */
 static void clear_cells(vlp_fast *f, int k, const int *top)
 {
     const ptrdiff_t *st = f->st;
     ptrdiff_t dx = f->dim[0] > 1 ? st[0] : 0, dy = f->dim[1] > 1 ? st[1] : 0;
     ptrdiff_t dz = f->dim[2] > 1 ? st[2] : 0;
-    for (int j = 0; j < f->cdim[1]; j++)
+    for (int j = 0; j < f->cdim[1]; j++) {
+        if (f->u8) {
+            clear_row_u8(f, j, k, top);
+            continue;
+        }
         for (int i = 0; i < f->cdim[0]; i++) {
             ptrdiff_t o = i * st[0] + j * st[1] + k * st[2];
             ptrdiff_t c[8] = {o, o + dx, o + dy, o + dx + dy, o + dz, o + dx + dz, o + dy + dz,
                               o + dx + dy + dz};
-            int clear;
-            if (f->u8) {
-                int lo = 255, hi = 0;
-                for (int m = 0; m < 8; m++) {
-                    int x = f->u8[c[m]];
-                    lo = x < lo ? x : lo;
-                    hi = x > hi ? x : hi;
-                }
-                clear = hi <= top[lo];
-            } else {
-                double lo = INFINITY, hi = -INFINITY;
-                int nan = 0;
-                for (int m = 0; m < 8; m++) {
-                    double x = f->f32[c[m]];
-                    nan |= !isfinite(x);
-                    lo = x < lo ? x : lo;
-                    hi = x > hi ? x : hi;
-                }
-                /* an interpolation may be NaN: such cells are tested exactly */
-                clear = !nan && clear_range(f, lo, hi);
+            double lo = INFINITY, hi = -INFINITY;
+            int nan = 0;
+            for (int m = 0; m < 8; m++) {
+                double x = f->f32[c[m]];
+                nan |= !isfinite(x);
+                lo = x < lo ? x : lo;
+                hi = x > hi ? x : hi;
             }
-            size_t n = ((size_t)k * (size_t)f->cdim[1] + (size_t)j) * (size_t)f->cdim[0] + (size_t)i;
-            if (clear)
-                f->clear[n >> 3] |= (uint8_t)(1u << (n & 7));
-            else
-                f->fine[((size_t)(k / VLP_FAST_FINE) * (size_t)f->fdim[1] +
-                         (size_t)(j / VLP_FAST_FINE)) * (size_t)f->fdim[0] +
-                        (size_t)(i / VLP_FAST_FINE)] = 1;
+            /* an interpolation may be NaN: such cells are tested exactly */
+            size_t n, u;
+            row_start(f, j, k, &n, &u);
+            mark_cell(f, n + (size_t)i, u + (size_t)i / VLP_FAST_FINE, !nan && clear_range(f, lo, hi));
         }
+    }
 }
 
 typedef struct clear_job {
@@ -415,8 +470,11 @@ static void copy_slab(void *ctx, int k, int worker)
     (void)worker;
     if (f->u8) {
         const uint8_t *src = (const uint8_t *)s->data + (size_t)d->channel + n * (size_t)s->k;
-        for (size_t m = 0; m < (size_t)f->dim[1] * X; m++)
-            f->u8[n + m] = src[m * (size_t)s->k];
+        if (s->k == 1)
+            memcpy(f->u8 + n, src, (size_t)f->dim[1] * X);   /* one channel: as it is */
+        else
+            for (size_t m = 0; m < (size_t)f->dim[1] * X; m++)
+                f->u8[n + m] = src[m * (size_t)s->k];
         return;
     }
     for (int j = 0; j < f->dim[1]; j++)

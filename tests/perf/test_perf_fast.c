@@ -17,6 +17,7 @@
  * object's analysis) and give the same bytes for any number of threads.
  */
 #include "api/api.h"
+#include "model/fast.h"
 #include "model/plan.h"
 #include "render/rtest.h"
 
@@ -353,6 +354,67 @@ static void test_threads(void **state)
     free(b);
 }
 
+/* The cells' bits (model/fast.c) against the definition, for volumes
+ * wide enough to be taken in two runs, one voxel thin along each axis,
+ * and the usual one: with the opacity 0 up to 25 and rising after, a
+ * cell is clear when the greatest of its eight voxels is <= 25; a fine
+ * unit is marked when one of its cells is not clear. */
+static void test_clear_cells(void **state)
+{
+    (void)state;
+    static const int dims[][3] = {{600, 3, 2}, {1, 5, 4}, {17, 1, 3}, {9, 6, 1}, {X, Y, Z}};
+    for (size_t d = 0; d < sizeof dims / sizeof dims[0]; d++) {
+        int n[3] = {dims[d][0], dims[d][1], dims[d][2]}, cd[3];
+        unsigned char *u = malloc((size_t)n[0] * n[1] * n[2]);
+        assert_non_null(u);
+        for (int k = 0; k < n[2]; k++)
+            for (int j = 0; j < n[1]; j++)
+                for (int i = 0; i < n[0]; i++)
+                    u[((size_t)k * n[1] + j) * n[0] + i] =
+                        (unsigned char)(n[0] == X ? density(i, j, k) : (i * 7 + j * 13 + k * 29) % 37 + (i % 50 == 3) * 200);
+        assert_true(rt_write_vlb(vlt_path("cells.vlb"), n[0], n[1], n[2], u));
+        vlInit();
+        vlScene();
+        double ramp[] = {-1, 0, 25, 0, 120, 0.8, 256, 0.8};
+        vlMapping(1, VL_RAMP, 1, 4, ramp);
+        vlLoad(1, (vlstring)vlt_path("cells.vlb"));
+        vlObject();
+        vlDataset(VL_F, 1, VL_FALSE);
+        vlMap(VL_O, VL_F, 1, 1);
+        vlEnd();
+        assert_vlerror(ERR_OK);
+        const vlp_fast *f = vla_g.scene->objects[0]->an->fast;
+        assert_non_null(f);
+        assert_non_null(f->clear);
+        for (int a = 0; a < 3; a++)
+            cd[a] = n[a] > 1 ? n[a] - 1 : 1;
+        for (int k = 0; k < cd[2]; k++)
+            for (int j = 0; j < cd[1]; j++)
+                for (int i = 0; i < cd[0]; i++) {
+                    int top = 0;
+                    for (int m = 0; m < 8; m++) {
+                        int c[3] = {i + (m & 1), j + (m >> 1 & 1), k + (m >> 2)};
+                        for (int a = 0; a < 3; a++)
+                            c[a] = c[a] < n[a] ? c[a] : n[a] - 1;
+                        int v = u[((size_t)c[2] * n[1] + c[1]) * n[0] + c[0]];
+                        top = v > top ? v : top;
+                    }
+                    size_t cell = ((size_t)k * cd[1] + j) * cd[0] + i;
+                    size_t unit = ((size_t)(k / 2) * f->fdim[1] + j / 2) * f->fdim[0] + i / 2;
+                    int clear = f->clear[cell >> 3] >> (cell & 7) & 1;
+                    if (clear != (top <= 25))
+                        fail_msg("%d x %d x %d: cell (%d %d %d) bit %d, greatest voxel %d", n[0], n[1],
+                                 n[2], i, j, k, clear, top);
+                    if (!clear && !f->fine[unit])
+                        fail_msg("%d x %d x %d: cell (%d %d %d) not clear, its unit not marked",
+                                 n[0], n[1], n[2], i, j, k);
+                }
+        vlEnd();
+        vlEnd();
+        free(u);
+    }
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -365,7 +427,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dvr_lit),   cmocka_unit_test(test_dvr_data),
         cmocka_unit_test(test_dvr_unlit), cmocka_unit_test(test_mip),
-        cmocka_unit_test(test_threads),
+        cmocka_unit_test(test_threads),   cmocka_unit_test(test_clear_cells),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
