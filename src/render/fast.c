@@ -1066,17 +1066,16 @@ typedef struct fmip {
         if (simd)                                                                       \
             scan_ray(fa, fr, &sc);                                                      \
         fwalk w;                                                                        \
+        int level = 0;   /* the highest level the maximum has reached (it only rises) */ \
         walk_init(&w, fa, fr, k);                                                       \
         while (k < fr->n) {                                                             \
             size_t bi = block_index(f, w.b);                                            \
             int leap = f->leap[bi];                                                     \
             double bmax = f->bmax[bi];                                                  \
             if (bmax <= m->top) {                                                       \
-                /* the highest level the maximum has reached: its distance */           \
-                int l = VLP_FAST_LEVELS - 1;                                            \
-                while (l > 0 && f->lthr[l] > m->top)                                    \
-                    l--;                                                                \
-                leap = f->lleap[l][bi];                                                 \
+                while (level + 1 < VLP_FAST_LEVELS && f->lthr[level + 1] <= m->top)     \
+                    level++;                                                            \
+                leap = f->lleap[level][bi];   /* that level's distance */               \
             }                                                                           \
             if (walk_leap(&w, fa, fr, &k, leap))                                        \
                 continue;                                                               \
