@@ -99,7 +99,8 @@ static inline __attribute__((always_inline)) int locate(vlp_sample *s, const vls
     sample_init(s, o);
     s->raw = raw;
     /* vl_mat_point less its copy (x is not q), written out: the hottest lines */
-    const double(*m)[4] = o->inv.m, x0 = x[0], x1 = x[1], x2 = x[2];
+    const double(*m)[4] = o->inv.m;
+    const double x0 = x[0], x1 = x[1], x2 = x[2];
     s->x[0] = x0, s->x[1] = x1, s->x[2] = x2;
     s->p[0] = s->q[0] = m[0][0] * x0 + m[0][1] * x1 + m[0][2] * x2 + m[0][3];
     s->p[1] = s->q[1] = m[1][0] * x0 + m[1][1] * x1 + m[1][2] * x2 + m[1][3];

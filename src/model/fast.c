@@ -346,6 +346,8 @@ static void clear_cells(vlp_fast *f, int k, const int *top)
             clear_row_u8(f, j, k, top);
             continue;
         }
+        size_t n, u;
+        row_start(f, j, k, &n, &u);
         for (int i = 0; i < f->cdim[0]; i++) {
             ptrdiff_t o = i * st[0] + j * st[1] + k * st[2];
             ptrdiff_t c[8] = {o, o + dx, o + dy, o + dx + dy, o + dz, o + dx + dz, o + dy + dz,
@@ -358,10 +360,9 @@ static void clear_cells(vlp_fast *f, int k, const int *top)
                 lo = x < lo ? x : lo;
                 hi = x > hi ? x : hi;
             }
-            /* an interpolation may be NaN: such cells are tested exactly */
-            size_t n, u;
-            row_start(f, j, k, &n, &u);
-            mark_cell(f, n + (size_t)i, u + (size_t)i / VLP_FAST_FINE, !nan && clear_range(f, lo, hi));
+            /* never clear with an inf or NaN: an interpolation may be NaN */
+            mark_cell(f, n + (size_t)i, u + (size_t)i / VLP_FAST_FINE,
+                      !nan && clear_range(f, lo, hi));
         }
     }
 }
@@ -584,9 +585,9 @@ static int level_tables(vlp_fast *f, size_t nb)
 vlp_fast *vlp_fast_build(const vls_object *o)
 {
     const char *off = getenv("VL_NOFAST");
-    /* VL_NOFAST (tests): "simd" leaves the fast path without its scans,
-     * "map" without its view map (render/fast.c), any other value but "0"
-     * turns it off */
+    /* VL_NOFAST (tests): "simd" leaves the fast path without its scans
+     * and SSE2 placing, "map" without its view map (render/fast.c), any
+     * other value but "0" turns it off */
     if ((off && *off && strcmp(off, "0") != 0 && strcmp(off, "simd") != 0 &&
          strcmp(off, "map") != 0) ||
         o->parent ||

@@ -25,7 +25,6 @@
 #include <string.h>
 
 #include "model/eval.h"
-#include "model/fast.h"
 #include "model/sweep.h"
 
 /* A record's key for sorting: its x and where it sits in the user's data. */

@@ -58,7 +58,7 @@
  * blocks on every side (2% fewer instructions); one call scanning MIP
  * batches until one has a candidate (nearly every batch has one); an
  * AVX2 scan of the DVR cells' bits, four samples a call (the calls cost
- * more than the scalar test, about 15 instructions a sample, saves); a
+ * more than the ~15 instructions a sample the scalar test saves); a
  * table of each voxel's central differences made at close, six bytes a
  * voxel (5% fewer instructions, no faster: its reads miss the cache the
  * voxels' hit); the gradient's x and y components as an SSE2 pair (10%
@@ -95,11 +95,9 @@ static int is_const(const vlp_fast *f, int i, double *c)
 static void scan_setup(vlr_fast *fa)
 {
     const vlp_fast *pf = fa->pf;
-    const char *off = getenv("VL_NOFAST");
     vlr_scan *sc = &fa->scan;
     fa->simd_mip = 0;
-    fa->pair = !(off && !strcmp(off, "simd"));
-    if (!vlr_simd_ok() || pf->nn || !fa->pair)
+    if (!fa->simd || !vlr_simd_ok() || pf->nn)
         return;
     for (int a = 0; a < 3; a++) {
         if (pf->dim[a] > VLR_SIMD_DIM)
@@ -163,6 +161,8 @@ void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
         fa->cmaxd[a] = fa->cmax[a];
         fa->st[a] = n > 1 ? pf->st[a] : 0;
     }
+    const char *off = getenv("VL_NOFAST");
+    fa->simd = !(off && !strcmp(off, "simd"));
     fa->konst = 1;
     for (int i = 0; i < VLS_NFIELDS; i++)
         if (!is_const(pf, i, &fa->f[i]) && i >= 1 && i <= 7)
@@ -644,15 +644,16 @@ static inline __attribute__((always_inline)) void place(const vlr_fast *fa, cons
 {
     const vlp_fast *f = fa->pf;
 #ifdef __SSE2__
-    if (!nn && fa->pair) {
+    if (!nn && fa->simd) {
         /* the same arithmetic, x and y as a pair: x = xs + k xd (a multiply,
-         * then an add), max(min(x, n - 1), 0) (the clamp, x being finite),
-         * the cell floor(min(x, cmax)) (cmax whole: the floor's minimum) */
+         * then an add), min(max(x, 0), n - 1) (clampc: max gives its second
+         * operand for a NaN, so NaN -> 0 as there), the cell
+         * floor(min(x, cmax)) (cmax whole: the floor's minimum) */
         __m128d kk = _mm_set1_pd((double)k);
         __m128d xy = _mm_add_pd(_mm_loadu_pd(fr->xs), _mm_mul_pd(kk, _mm_loadu_pd(fr->xd)));
         __m128d z = _mm_add_sd(_mm_load_sd(fr->xs + 2), _mm_mul_sd(kk, _mm_load_sd(fr->xd + 2)));
-        xy = _mm_max_pd(_mm_min_pd(xy, _mm_loadu_pd(fa->hi)), _mm_setzero_pd());
-        z = _mm_max_sd(_mm_min_sd(z, _mm_load_sd(fa->hi + 2)), _mm_setzero_pd());
+        xy = _mm_min_pd(_mm_max_pd(xy, _mm_setzero_pd()), _mm_loadu_pd(fa->hi));
+        z = _mm_min_sd(_mm_max_sd(z, _mm_setzero_pd()), _mm_load_sd(fa->hi + 2));
         __m128i cxy = _mm_cvttpd_epi32(_mm_min_pd(xy, _mm_loadu_pd(fa->cmaxd)));
         __m128i cz = _mm_cvttpd_epi32(_mm_min_sd(z, _mm_load_sd(fa->cmaxd + 2)));
         _mm_storeu_pd(fs->t, _mm_sub_pd(xy, _mm_cvtepi32_pd(cxy)));
@@ -1066,7 +1067,8 @@ typedef struct fmip {
         if (simd)                                                                       \
             scan_ray(fa, fr, &sc);                                                      \
         fwalk w;                                                                        \
-        int level = 0;   /* the highest level the maximum has reached (it only rises) */ \
+        int level = 0;   /* the highest level the maximum has reached: lthr rises \
+                            with l and the maximum only rises, so it only rises */   \
         walk_init(&w, fa, fr, k);                                                       \
         while (k < fr->n) {                                                             \
             size_t bi = block_index(f, w.b);                                            \

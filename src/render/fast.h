@@ -77,7 +77,8 @@ typedef struct vlr_fast {
     double hi[3];                 /* per axis: the largest voxel coordinate, n - 1 */
     int cmax[3];                  /* the last cell (n - 2; 0 when n = 1) */
     double cmaxd[3];              /* the same, for place() */
-    int pair;                     /* place() may place x and y as a pair (SSE2) */
+    int simd;                     /* VL_NOFAST=simd unset: place() places x and y as
+                                     an SSE2 pair, and the scans may run */
     int n[3];
     ptrdiff_t st[3];              /* element offset of the next voxel (0 when n = 1) */
     int simd_mip;                 /* the scan serves MIP (a non-decreasing opacity) */

@@ -34,9 +34,11 @@
 
 #include "render/trace.h"
 
-/* 64 x 4 pixels: a row of a tile of 8-bit RGB is three whole cache lines
- * (where the image's rows are: render.c aligns it), so two workers never
- * write one line, and a tile's rays still lie close together. */
+/* 64 x 4 pixels: a tile's row is whole cache lines (three of 8-bit RGB,
+ * four of RGBA, ...) where the image's rows are (render.c aligns the
+ * image; its rows start on lines when a row is whole lines, as at 512
+ * pixels), so two workers write no line both; else only the lines at
+ * a tile row's ends are shared.  A tile's rays still lie close together. */
 #define VLR_TILE_W 64
 #define VLR_TILE_H 4
 #define VLR_BAR 30

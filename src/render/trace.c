@@ -529,7 +529,7 @@ static void march_one(path *p, vlr_stream *s)
         vlp_sample smp;
         vl_v3_madd(x, p->r.o, p->r.d, s->t);
         /* dvr's first test, inline: most samples of most rays are clear */
-        if (vlp_eval_world(&smp, ob->o, x, need) && smp.f[0] > 0)
+        if (vlp_eval_world(&smp, ob->o, x, need) && vlr_opacity(smp.f[0]) > 0)
             dvr(p, ob, &smp, need, x);
         if (p->a >= VLR_OPAQUE)
             return;

@@ -45,8 +45,8 @@ void *vl_calloc(size_t count, size_t size)
 void *vl_calloc_lines(size_t count, size_t size)
 {
     size_t n;
-    if (!vl_mul_size(count ? count : 1, size ? size : 1, &n) || n > SIZE_MAX - VL_CACHE_LINE ||
-        should_fail())
+    if (should_fail() || !vl_mul_size(count ? count : 1, size ? size : 1, &n) ||
+        n > SIZE_MAX - VL_CACHE_LINE)
         return NULL;
     n = (n + VL_CACHE_LINE - 1) / VL_CACHE_LINE * VL_CACHE_LINE;
     void *p = aligned_alloc(VL_CACHE_LINE, n);

@@ -16,10 +16,11 @@
  * makes the n-th allocation from now on fail (0: never), for fault tests. */
 void *vl_malloc(size_t size);
 void *vl_calloc(size_t count, size_t size);
-/* vl_calloc in whole cache lines of its own (VL_CACHE_LINE bytes, aligned): for
- * what one thread writes while others work, so that no write of it lands
- * on a line another thread reads (false sharing).  vl_free frees it. */
 #define VL_CACHE_LINE 64
+/* vl_calloc in whole cache lines of its own (VL_CACHE_LINE bytes,
+ * aligned): for what the render workers write while others read what
+ * lies near (their scratch, the image), so that no line is both written
+ * and shared (false sharing).  vl_free frees it. */
 void *vl_calloc_lines(size_t count, size_t size);
 void *vl_realloc(void *ptr, size_t size);
 void vl_free(void *ptr);

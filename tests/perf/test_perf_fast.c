@@ -15,6 +15,8 @@
  * mirrored and perspective views, super-sampling, and a ray meeting two
  * objects.  The fast path must also be the one taken (checked in the
  * object's analysis) and give the same bytes for any number of threads.
+ * Apart, the cells' bits and the fine grid the fast path skips by are
+ * checked against their definition (test_clear_cells).
  */
 #include "api/api.h"
 #include "model/fast.h"
@@ -362,16 +364,21 @@ static void test_threads(void **state)
 static void test_clear_cells(void **state)
 {
     (void)state;
+    /* the last, the usual volume, holds the scenes' density; the others a
+     * pattern around the threshold with bright columns */
     static const int dims[][3] = {{600, 3, 2}, {1, 5, 4}, {17, 1, 3}, {9, 6, 1}, {X, Y, Z}};
-    for (size_t d = 0; d < sizeof dims / sizeof dims[0]; d++) {
+    const size_t nd = sizeof dims / sizeof dims[0];
+    for (size_t d = 0; d < nd; d++) {
         int n[3] = {dims[d][0], dims[d][1], dims[d][2]}, cd[3];
         unsigned char *u = malloc((size_t)n[0] * n[1] * n[2]);
         assert_non_null(u);
         for (int k = 0; k < n[2]; k++)
             for (int j = 0; j < n[1]; j++)
-                for (int i = 0; i < n[0]; i++)
-                    u[((size_t)k * n[1] + j) * n[0] + i] =
-                        (unsigned char)(n[0] == X ? density(i, j, k) : (i * 7 + j * 13 + k * 29) % 37 + (i % 50 == 3) * 200);
+                for (int i = 0; i < n[0]; i++) {
+                    double v = d == nd - 1 ? density(i, j, k)
+                                           : (i * 7 + j * 13 + k * 29) % 37 + (i % 50 == 3) * 200;
+                    u[((size_t)k * n[1] + j) * n[0] + i] = (unsigned char)v;
+                }
         assert_true(rt_write_vlb(vlt_path("cells.vlb"), n[0], n[1], n[2], u));
         vlInit();
         vlScene();
@@ -388,6 +395,9 @@ static void test_clear_cells(void **state)
         assert_non_null(f->clear);
         for (int a = 0; a < 3; a++)
             cd[a] = n[a] > 1 ? n[a] - 1 : 1;
+        size_t units = (size_t)f->fdim[0] * f->fdim[1] * f->fdim[2], marked = 0;
+        unsigned char *fine = calloc(units, 1);
+        assert_non_null(fine);
         for (int k = 0; k < cd[2]; k++)
             for (int j = 0; j < cd[1]; j++)
                 for (int i = 0; i < cd[0]; i++) {
@@ -405,10 +415,16 @@ static void test_clear_cells(void **state)
                     if (clear != (top <= 25))
                         fail_msg("%d x %d x %d: cell (%d %d %d) bit %d, greatest voxel %d", n[0], n[1],
                                  n[2], i, j, k, clear, top);
-                    if (!clear && !f->fine[unit])
-                        fail_msg("%d x %d x %d: cell (%d %d %d) not clear, its unit not marked",
-                                 n[0], n[1], n[2], i, j, k);
+                    fine[unit] |= !clear;
                 }
+        for (size_t m = 0; m < units; m++) {
+            if (f->fine[m] != fine[m])
+                fail_msg("%d x %d x %d: fine unit %zu is %d, its cells say %d", n[0], n[1], n[2], m,
+                         f->fine[m], fine[m]);
+            marked += fine[m];
+        }
+        assert_int_equal(f->n_fine, marked);
+        free(fine);
         vlEnd();
         vlEnd();
         free(u);

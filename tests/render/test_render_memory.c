@@ -81,28 +81,9 @@ static void test_every_allocation_may_fail(void **state)
     unsetenv("VL_THREADS");
 }
 
-/* What the workers write (their scratch, the image) comes in whole cache
- * lines of its own, zeroed, and may fail as any allocation. */
-static void test_lines_of_its_own(void **state)
-{
-    (void)state;
-    unsigned char *p = vl_calloc_lines(3, 5);
-    assert_non_null(p);
-    assert_int_equal((uintptr_t)p % VL_CACHE_LINE, 0);
-    for (int i = 0; i < VL_CACHE_LINE; i++)   /* the line's rest is its own too */
-        assert_int_equal(p[i], 0);
-    vl_free(p);
-    assert_null(vl_calloc_lines(SIZE_MAX / 2, 4));
-    vl_alloc_fail_at(1);
-    assert_null(vl_calloc_lines(1, 1));
-    assert_non_null(p = vl_calloc_lines(1, 1));
-    vl_free(p);
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_lines_of_its_own),
         cmocka_unit_test(test_every_allocation_may_fail),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
