@@ -7,7 +7,8 @@
 #
 # Builds the peers with the kit's build_peers.sh (VolPack, VTK; Debian
 # packages), then ROUNDS rounds, interleaved so machine drift hits all alike:
-#   vlib   DVR and MIP at 256 and 512, VL_THREADS=2, and DVR 512 with 1 thread
+#   vlib   DVR 512 with VL_THREADS=2, then 1, then on two processes (next to
+#          each other, as their ratios are targets); MIP 512, DVR and MIP 256
 #   Fig83  bench_fig83 (vlib, VL_THREADS=1) and bench_fig83_plain (one thread)
 #   peers  the kit's run_peers.sh rounds: VolPack, VTK, VTK 1 thread
 # Medians pool the frames of all rounds.  Then images: vlib DVR against VTK
@@ -44,20 +45,26 @@ BIN="$(bin bench_canonical)"
 FIG="$(bin bench_fig83)"
 PLAIN="$(bin bench_fig83_plain)"
 
+vlib_run() {   # vlib_run SIZE MODE ROUND: 2 threads
+  VL_THREADS=2 "$BIN" "$VLB" "$1" "$2" "$FRAMES" "$WARMUP" "$OUT/vlib_$2_$1.ppm" \
+    > "$LOGS/vlib_$2_$1_$3.log"
+}
+
 vlib_round() {
   local r=$1
-  for s in 256 512; do
-    for m in dvr mip; do
-      VL_THREADS=2 "$BIN" "$VLB" "$s" "$m" "$FRAMES" "$WARMUP" "$OUT/vlib_${m}_$s.ppm" \
-        > "$LOGS/vlib_${m}_${s}_$r.log"
-    done
-  done
-  # two processes (one slave over loopback) against one, one thread each
-  VL_THREADS=1 VL_BENCH_SLAVES=1 "$BIN" "$VLB" 512 dvr "$FRAMES" "$WARMUP" "$OUT/vlib_dvr_512_mpi2.ppm" \
-    > "$LOGS/vlib_mpi2_$r.log"
+  # DVR 512 on 2 threads, on 1, and on two processes one after the other:
+  # their ratios are targets, and the machine drifts less between runs
+  # that are next to each other
+  vlib_run 512 dvr "$r"
   VL_THREADS=1 "$BIN" "$VLB" 512 dvr "$FRAMES" "$WARMUP" "$OUT/vlib_dvr_512_t1.ppm" \
     | sed 's/key=vlib_dvr_512 /key=vlib_dvr_512_t1 /; s/key=vlib_prep_dvr /key=vlib_prep_dvr_t1 /' \
     > "$LOGS/vlib_t1_$r.log"
+  # two processes (one slave over loopback) against one, one thread each
+  VL_THREADS=1 VL_BENCH_SLAVES=1 "$BIN" "$VLB" 512 dvr "$FRAMES" "$WARMUP" "$OUT/vlib_dvr_512_mpi2.ppm" \
+    > "$LOGS/vlib_mpi2_$r.log"
+  vlib_run 512 mip "$r"
+  vlib_run 256 dvr "$r"
+  vlib_run 256 mip "$r"
 }
 
 fig_round() {
