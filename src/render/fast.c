@@ -568,18 +568,23 @@ static inline long leave_cube(const vlr_fast *fa, const fray *fr, long k, const 
  * stays in the edge block). */
 typedef struct fwalk {
     int b[3];
+    size_t bi;                    /* b's index in the block tables */
     double next[3], step[3];
     int dir[3];
+    ptrdiff_t bstep[3];           /* bi's change for a step along each axis */
 } fwalk;
 
 /* Start the walk at sample k. */
 static inline void walk_init(fwalk *w, const vlr_fast *fa, const fray *fr, long k)
 {
     const vlp_fast *f = fa->pf;
+    const ptrdiff_t bst[3] = {1, f->bdim[0], (ptrdiff_t)f->bdim[0] * f->bdim[1]};
     block_at(fa, fr, k, w->b);
+    w->bi = block_index(f, w->b);
     for (int a = 0; a < 3; a++) {
         double xd = fr->xd[a];
         w->dir[a] = xd > 0 ? 1 : xd < 0 ? -1 : 0;
+        w->bstep[a] = w->dir[a] * bst[a];
         w->step[a] = (double)VLP_FAST_BLOCK * fabs(fr->inv[a]);
         int edge = w->b[a] + (w->dir[a] > 0);
         if (!w->dir[a] || (w->dir[a] > 0 ? edge >= f->bdim[a] : edge <= 0))
@@ -618,6 +623,7 @@ static inline void walk_step(fwalk *w, const vlp_fast *f)
     int a = w->next[0] <= w->next[1] ? (w->next[0] <= w->next[2] ? 0 : 2)
                                      : (w->next[1] <= w->next[2] ? 1 : 2);
     w->b[a] += w->dir[a];
+    w->bi += (size_t)w->bstep[a];
     if (w->dir[a] > 0 ? w->b[a] + 1 >= f->bdim[a] : w->b[a] <= 0)
         w->next[a] = INFINITY;
     else
@@ -988,7 +994,7 @@ static inline unsigned lanes(long k, long end)
         fwalk w;                                                                        \
         walk_init(&w, fa, fr, k);                                                       \
         while (k < fr->n) {                                                             \
-            int leap = f->leap[block_index(f, w.b)];                                    \
+            int leap = f->leap[w.bi];                                                   \
             if (walk_leap(&w, fa, fr, &k, leap))                                        \
                 continue;                                                               \
             long end = walk_end(&w, fr, k);                                             \
@@ -1071,7 +1077,7 @@ typedef struct fmip {
                             with l and the maximum only rises, so it only rises */   \
         walk_init(&w, fa, fr, k);                                                       \
         while (k < fr->n) {                                                             \
-            size_t bi = block_index(f, w.b);                                            \
+            size_t bi = w.bi;                                                           \
             int leap = f->leap[bi];                                                     \
             double bmax = f->bmax[bi];                                                  \
             if (bmax <= m->top) {                                                       \
