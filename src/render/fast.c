@@ -62,7 +62,11 @@
  * table of each voxel's central differences made at close, six bytes a
  * voxel (5% fewer instructions, no faster: its reads miss the cache the
  * voxels' hit); the gradient's x and y components as an SSE2 pair (10%
- * more instructions in it: making the pairs costs what they save).)
+ * more instructions in it: making the pairs costs what they save); for
+ * the MIP scan, a bound per cell (the greatest voxel within a voxel of
+ * it) gathered first to drop batches none of whose samples can reach the
+ * maximum (3% more instructions, 10% slower: the bound is too loose to
+ * drop many, and its gather is paid by every batch).)
  *
  * Which objects: DVR objects without refraction, without reflection (no
  * VL_REFLECTOBJECTS, or a specular coefficient that is never > 0) and
