@@ -9,7 +9,8 @@
 # packages), then ROUNDS rounds, interleaved so machine drift hits all alike:
 #   vlib   DVR 512 with VL_THREADS=2, then 1, then on two processes (next to
 #          each other, as their ratios are targets); MIP 512, DVR and MIP 256
-#   Fig83  bench_fig83 (vlib, VL_THREADS=1) and bench_fig83_plain (one thread)
+#   Fig83  bench_fig83 (vlib, VL_THREADS=1) between two runs of
+#          bench_fig83_plain (one thread)
 #   peers  the kit's run_peers.sh rounds: VolPack, VTK, VTK 1 thread
 # Medians pool the frames of all rounds.  Then images: vlib DVR against VTK
 # (PSNR), vlib MIP against ref_mip.py (computed from the voxels), vlib's
@@ -67,10 +68,11 @@ vlib_round() {
   vlib_run 256 mip "$r"
 }
 
-fig_round() {
+fig_round() {   # the plain loop before and after vlib: the machine's drift hits both alike
   local r=$1
+  "$PLAIN" "$FIG_FRAMES" "$FIG_WARMUP" "$OUT/plain_fig83.ppm" > "$LOGS/fig83_plain_${r}a.log"
   VL_THREADS=1 "$FIG" "$FIG_FRAMES" "$FIG_WARMUP" "$OUT/vlib_fig83.ppm" > "$LOGS/fig83_vlib_$r.log"
-  "$PLAIN" "$FIG_FRAMES" "$FIG_WARMUP" "$OUT/plain_fig83.ppm" > "$LOGS/fig83_plain_$r.log"
+  "$PLAIN" "$FIG_FRAMES" "$FIG_WARMUP" "$OUT/plain_fig83.ppm" > "$LOGS/fig83_plain_${r}b.log"
 }
 
 for r in $(seq 1 "$ROUNDS"); do
