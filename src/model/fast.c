@@ -502,15 +502,42 @@ static void block_bound(vlp_fast *f, int bx, int by, int bz)
     }
     vrange raw = {0, 0, 0, 0};
     if (f->u8) {
-        int mn = 255, mx = 0;
+        int mn = 255, mx = 0, w = hi[0] - lo[0] + 1;
+#ifdef __SSE2__
+        /* a row's w (<= 16) voxels in one load, the lanes past them kept
+         * out of the least (255) and the greatest (0); a load that would
+         * pass the copy's end is left to the scalar loop */
+        const uint8_t *end = f->u8 + (size_t)f->dim[0] * f->dim[1] * f->dim[2] + VLP_FAST_PAD;
+        __m128i keep = _mm_cmpgt_epi8(_mm_set1_epi8((char)w),
+                                      _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+        __m128i vmn = _mm_set1_epi8((char)255), vmx = _mm_setzero_si128();
+#endif
         for (int k = lo[2]; k <= hi[2]; k++)
             for (int j = lo[1]; j <= hi[1]; j++) {
-                const uint8_t *row = f->u8 + j * f->st[1] + k * f->st[2];
-                for (int i = lo[0]; i <= hi[0]; i++) {
+                const uint8_t *row = f->u8 + j * f->st[1] + k * f->st[2] + lo[0];
+#ifdef __SSE2__
+                if (w <= 16 && row + 16 <= end) {
+                    __m128i v = _mm_loadu_si128((const __m128i *)(const void *)row);
+                    vmn = _mm_min_epu8(vmn, _mm_or_si128(v, _mm_andnot_si128(keep, _mm_set1_epi8((char)255))));
+                    vmx = _mm_max_epu8(vmx, _mm_and_si128(v, keep));
+                    continue;
+                }
+#endif
+                for (int i = 0; i < w; i++) {
                     mn = row[i] < mn ? row[i] : mn;
                     mx = row[i] > mx ? row[i] : mx;
                 }
             }
+#ifdef __SSE2__
+        /* the sixteen lanes' least and greatest, halving */
+#define FOLD(sh) (vmn = _mm_min_epu8(vmn, _mm_srli_si128(vmn, sh)), \
+                  vmx = _mm_max_epu8(vmx, _mm_srli_si128(vmx, sh)))
+        FOLD(8), FOLD(4), FOLD(2), FOLD(1);
+#undef FOLD
+        int lmn = _mm_cvtsi128_si32(vmn) & 255, lmx = _mm_cvtsi128_si32(vmx) & 255;
+        mn = lmn < mn ? lmn : mn;
+        mx = lmx > mx ? lmx : mx;
+#endif
         raw = (vrange){mn, mx, 1, 0};
     } else {
         for (int k = lo[2]; k <= hi[2]; k++)

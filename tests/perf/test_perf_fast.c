@@ -19,6 +19,7 @@
  * checked against their definition (test_clear_cells).
  */
 #include "api/api.h"
+#include "model/eval.h"
 #include "model/fast.h"
 #include "model/plan.h"
 #include "render/rtest.h"
@@ -356,11 +357,13 @@ static void test_threads(void **state)
     free(b);
 }
 
-/* The cells' bits (model/fast.c) against the definition, for volumes
- * wide enough to be taken in two runs, one voxel thin along each axis,
- * and the usual one: with the opacity 0 up to 25 and rising after, a
- * cell is clear when the greatest of its eight voxels is <= 25; a fine
- * unit is marked when one of its cells is not clear. */
+/* The cells' bits and the blocks' bounds (model/fast.c) against their
+ * definitions, for volumes wide enough to be taken in two runs, one voxel
+ * thin along each axis, and the usual one: with the opacity 0 up to 25
+ * and rising after, a cell is clear when the greatest of its eight
+ * voxels is <= 25; a fine unit is marked when one of its cells is not
+ * clear; a block's bound is the opacity at the greatest voxel within a
+ * voxel of it. */
 static void test_clear_cells(void **state)
 {
     (void)state;
@@ -425,6 +428,30 @@ static void test_clear_cells(void **state)
         }
         assert_int_equal(f->n_fine, marked);
         free(fine);
+        /* each block's bound: the ramp (non-decreasing) at the greatest
+         * voxel within a voxel of the block */
+        const vls_mapping *ramp_map = f->nodes[f->field[0]].map;
+        for (int bz = 0; bz < f->bdim[2]; bz++)
+            for (int by = 0; by < f->bdim[1]; by++)
+                for (int bx = 0; bx < f->bdim[0]; bx++) {
+                    int b[3] = {bx, by, bz}, lo[3], hi[3], top = 0;
+                    for (int a = 0; a < 3; a++) {
+                        lo[a] = b[a] * VLP_FAST_BLOCK - 1 > 0 ? b[a] * VLP_FAST_BLOCK - 1 : 0;
+                        hi[a] = b[a] * VLP_FAST_BLOCK + VLP_FAST_BLOCK + 1 < n[a] - 1
+                                    ? b[a] * VLP_FAST_BLOCK + VLP_FAST_BLOCK + 1
+                                    : n[a] - 1;
+                    }
+                    for (int k = lo[2]; k <= hi[2]; k++)
+                        for (int j = lo[1]; j <= hi[1]; j++)
+                            for (int i = lo[0]; i <= hi[0]; i++) {
+                                int v = u[((size_t)k * n[1] + j) * n[0] + i];
+                                top = v > top ? v : top;
+                            }
+                    size_t bi = ((size_t)bz * f->bdim[1] + by) * f->bdim[0] + bx;
+                    if (f->bmax[bi] != vlp_map_value(ramp_map, 0, top))
+                        fail_msg("%d x %d x %d: block (%d %d %d) bound %g, its voxels say %g", n[0],
+                                 n[1], n[2], bx, by, bz, f->bmax[bi], vlp_map_value(ramp_map, 0, top));
+                }
         vlEnd();
         vlEnd();
         free(u);
