@@ -532,7 +532,10 @@ static void block_bound(vlp_fast *f, int bx, int by, int bz)
         /* the sixteen lanes' least and greatest, halving */
 #define FOLD(sh) (vmn = _mm_min_epu8(vmn, _mm_srli_si128(vmn, sh)), \
                   vmx = _mm_max_epu8(vmx, _mm_srli_si128(vmx, sh)))
-        FOLD(8), FOLD(4), FOLD(2), FOLD(1);
+        FOLD(8);
+        FOLD(4);
+        FOLD(2);
+        FOLD(1);
 #undef FOLD
         int lmn = _mm_cvtsi128_si32(vmn) & 255, lmx = _mm_cvtsi128_si32(vmx) & 255;
         mn = lmn < mn ? lmn : mn;
