@@ -98,7 +98,9 @@ static inline __attribute__((always_inline)) int locate(vlp_sample *s, const vls
 {
     sample_init(s, o);
     s->raw = raw;
-    /* vl_mat_point less its copy (x is not q), written out: the hottest lines */
+    /* vl_mat_point less its copy (x is not q), written out: the hottest
+     * lines (through vl_mat_point and copies, Figure 8.3 at 128^2 takes
+     * 2442M instructions against 2225M) */
     const double(*m)[4] = o->inv.m;
     const double x0 = x[0], x1 = x[1], x2 = x[2];
     s->x[0] = x0, s->x[1] = x1, s->x[2] = x2;

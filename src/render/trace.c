@@ -315,7 +315,7 @@ static int exit_medium(path *p, const vlr_stream *s)
 
 /* ---- DVR ------------------------------------------------------------------------ */
 
-static void dvr(path *p, const vlr_obj *ob, vlp_sample *smp, int had, const double x[3])
+static inline void dvr(path *p, const vlr_obj *ob, vlp_sample *smp, int had, const double x[3])
 {
     double o = vlr_opacity(smp->f[0]);
     if (o == 0)
@@ -528,8 +528,7 @@ static void march_one(path *p, vlr_stream *s)
         double x[3];
         vlp_sample smp;
         vl_v3_madd(x, p->r.o, p->r.d, s->t);
-        /* dvr's first test, inline: most samples of most rays are clear */
-        if (vlp_eval_world(&smp, ob->o, x, need) && vlr_opacity(smp.f[0]) > 0)
+        if (vlp_eval_world(&smp, ob->o, x, need))
             dvr(p, ob, &smp, need, x);
         if (p->a >= VLR_OPAQUE)
             return;
