@@ -129,6 +129,7 @@ typedef struct image_job {
     int channels, bits, alpha, pfm;   /* the encoding (vlImageFormat, .pfm) */
     size_t bpp;                       /* bytes a pixel */
     vlr_job rect;                 /* the pixels to render (vlWindow) */
+    unsigned char miss[16];       /* the bytes of a pixel whose rays all miss (bpp <= 16) */
 } image_job;
 
 static double unit(double v) { return v > 0 ? (v < 1 ? v : 1) : 0; }
@@ -160,10 +161,11 @@ static unsigned char *at(const image_job *j, int x, int y)
     return j->px + j->bpp * ((size_t)y * (size_t)j->c->cam.w + (size_t)x);
 }
 
-/* Pixel (x, y): the mean of its ss x ss rays.  `empty`: every one is
- * known to meet nothing (block_empty), so each is a miss (no colour, no
- * coverage) without being traced; the sums are the same. */
-static void pixel(const image_job *j, vlr_worker *w, int x, int y, int empty)
+/* Pixel (x, y) into out: the mean of its ss x ss rays.  `empty`: every
+ * one is known to meet nothing, so each is a miss (no colour, no
+ * coverage) without being traced; the sums are the same (render_image
+ * makes j->miss so, once). */
+static void pixel(const image_job *j, vlr_worker *w, int x, int y, int empty, unsigned char *out)
 {
     const vlr_ctx *c = j->c;
     int ss = j->ss;
@@ -185,7 +187,7 @@ static void pixel(const image_job *j, vlr_worker *w, int x, int y, int empty)
             acc[k] /= ss * ss;
         cover /= ss * ss;
     }
-    encode(j, at(j, x, y), acc, cover);
+    encode(j, out, acc, cover);
 }
 
 /* The tile in blocks of VLR_BLOCK x VLR_BLOCK pixels, each asked first
@@ -218,17 +220,13 @@ static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
         for (int bx = x0; bx < x1; bx += VLR_BLOCK) {
             int ex = bx + VLR_BLOCK < x1 ? bx + VLR_BLOCK : x1;
             int ey = by + VLR_BLOCK < y1 ? by + VLR_BLOCK : y1;
-            if (block_empty(j->c, bx, by, ex, ey)) {
-                /* the first pixel as a miss, its bytes for the others */
-                pixel(j, w, bx, by, 1);
-                for (int y = by; y < ey; y++)
-                    for (int x = bx + (y == by); x < ex; x++)
-                        memcpy(at(j, x, y), at(j, bx, by), j->bpp);
-                continue;
-            }
+            int empty = block_empty(j->c, bx, by, ex, ey);
             for (int y = by; y < ey; y++)
                 for (int x = bx; x < ex; x++)
-                    pixel(j, w, x, y, 0);
+                    if (empty)
+                        memcpy(at(j, x, y), j->miss, j->bpp);
+                    else
+                        pixel(j, w, x, y, 0, at(j, x, y));
         }
 }
 
@@ -249,8 +247,9 @@ static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
 {
     const vls_scene *s = c->s;
     size_t n, len = strlen(s->image);
-    image_job ij = {c, NULL, s->ss > 0 ? s->ss : 1, 3, s->image_bits, s->image_alpha, 0, 0,
-                    {c, 0, 0, s->w, s->h, image_tile, NULL, "rendering"}};
+    image_job ij = {.c = c, .ss = s->ss > 0 ? s->ss : 1, .channels = 3, .bits = s->image_bits,
+                    .alpha = s->image_alpha,
+                    .rect = {c, 0, 0, s->w, s->h, image_tile, NULL, "rendering"}};
     ij.rect.arg = &ij;
     /* the encoding: a .pfm suffix is float RGB; otherwise vlImageFormat */
     ij.pfm = len >= 4 && !strcasecmp(s->image + len - 4, ".pfm");
@@ -270,6 +269,7 @@ static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
         return ERR_INSUFFICIENTMEMORY;
     }
     ij.px = px;
+    pixel(&ij, NULL, 0, 0, 1, ij.miss);
     if (s->has_window) {
         /* API.md vlWindow: the ordered corners, clipped to the image */
         ij.rect.x0 = s->window[0] > 0 ? s->window[0] : 0;
