@@ -338,14 +338,15 @@ static void clear_row_u8(vlp_fast *f, int j, int k, const int *top)
 /* Slab k of the cells' transparency bits and of the fine grid. */
 static void clear_cells(vlp_fast *f, int k, const int *top)
 {
+    if (f->u8) {
+        for (int j = 0; j < f->cdim[1]; j++)
+            clear_row_u8(f, j, k, top);
+        return;
+    }
     const ptrdiff_t *st = f->st;
     ptrdiff_t dx = f->dim[0] > 1 ? st[0] : 0, dy = f->dim[1] > 1 ? st[1] : 0;
     ptrdiff_t dz = f->dim[2] > 1 ? st[2] : 0;
     for (int j = 0; j < f->cdim[1]; j++) {
-        if (f->u8) {
-            clear_row_u8(f, j, k, top);
-            continue;
-        }
         size_t n, u;
         row_start(f, j, k, &n, &u);
         for (int i = 0; i < f->cdim[0]; i++) {
@@ -510,7 +511,8 @@ static void block_bound(vlp_fast *f, int bx, int by, int bz)
         const uint8_t *end = f->u8 + (size_t)f->dim[0] * f->dim[1] * f->dim[2] + VLP_FAST_PAD;
         __m128i keep = _mm_cmpgt_epi8(_mm_set1_epi8((char)w),
                                       _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
-        __m128i vmn = _mm_set1_epi8((char)255), vmx = _mm_setzero_si128();
+        __m128i ones = _mm_set1_epi8((char)255), pad = _mm_andnot_si128(keep, ones);
+        __m128i vmn = ones, vmx = _mm_setzero_si128();
 #endif
         for (int k = lo[2]; k <= hi[2]; k++)
             for (int j = lo[1]; j <= hi[1]; j++) {
@@ -518,7 +520,7 @@ static void block_bound(vlp_fast *f, int bx, int by, int bz)
 #ifdef __SSE2__
                 if (w <= 16 && row + 16 <= end) {
                     __m128i v = _mm_loadu_si128((const __m128i *)(const void *)row);
-                    vmn = _mm_min_epu8(vmn, _mm_or_si128(v, _mm_andnot_si128(keep, _mm_set1_epi8((char)255))));
+                    vmn = _mm_min_epu8(vmn, _mm_or_si128(v, pad));
                     vmx = _mm_max_epu8(vmx, _mm_and_si128(v, keep));
                     continue;
                 }

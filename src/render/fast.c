@@ -970,7 +970,7 @@ static inline unsigned lanes(long k, long end)
         const vlr_fast *fa = p->ob->fast;                                               \
         const vlp_fast *f = fa->pf;                                                     \
         double v = f->va + f->vb * recon(fa, d, fs, nn);                                \
-        double o = vlr_opacity(opacity_at(f, v));                                           \
+        double o = vlr_opacity(opacity_at(f, v));                                       \
         if (o == 0)                                                                     \
             return 0;                                                                   \
         double e = p->ob->expo;                                                         \

@@ -83,7 +83,6 @@ int vl_mat_invert(vl_mat4 *r, const vl_mat4 *a)
     return 1;
 }
 
-
 void vl_mat_dir_t(double r[3], const vl_mat4 *a, const double d[3])
 {
     double t[3];

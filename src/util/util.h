@@ -46,7 +46,10 @@ static inline void vl_v3_madd(double r[3], const double a[3], const double b[3],
 void vl_v3_cross(double r[3], const double a[3], const double b[3]);
 double vl_v3_len(const double a[3]);
 /* Whether every component of a is finite. */
-static inline int vl_v3_finite(const double a[3]) { return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]); }
+static inline int vl_v3_finite(const double a[3])
+{
+    return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]);
+}
 /* normalise a in place; returns its former length (0: left as it was) */
 double vl_v3_normalize(double a[3]);
 
