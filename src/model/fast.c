@@ -614,16 +614,19 @@ static int level_tables(vlp_fast *f, size_t nb)
     return 1;
 }
 
-vlp_fast *vlp_fast_build(const vls_object *o)
+int vlp_nofast(const char *what)
 {
     const char *off = getenv("VL_NOFAST");
-    /* VL_NOFAST (tests): "simd" leaves the fast path without its scans
-     * and SSE2 placing, "map" without its view map (render/fast.c), any
-     * other value but "0" turns it off */
-    if ((off && *off && strcmp(off, "0") != 0 && strcmp(off, "simd") != 0 &&
-         strcmp(off, "map") != 0) ||
-        o->parent ||
-        o->n_stf || o->n_ffd)
+    if (!off || !*off || !strcmp(off, "0"))
+        return 0;
+    if (what)
+        return !strcmp(off, what);
+    return strcmp(off, "simd") != 0 && strcmp(off, "map") != 0;
+}
+
+vlp_fast *vlp_fast_build(const vls_object *o)
+{
+    if (vlp_nofast(NULL) || o->parent || o->n_stf || o->n_ffd)
         return NULL;
     for (int a = 0; a < 3; a++)
         if (!(o->boundary[a] <= 1))

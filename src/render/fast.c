@@ -76,8 +76,6 @@
  * runs vlr_fast_mip whatever else the ray meets.
  */
 #include <math.h>
-#include <stdlib.h>
-#include <string.h>
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
@@ -165,8 +163,7 @@ void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
         fa->cmaxd[a] = fa->cmax[a];
         fa->st[a] = n > 1 ? pf->st[a] : 0;
     }
-    const char *off = getenv("VL_NOFAST");
-    fa->simd = !(off && !strcmp(off, "simd"));
+    fa->simd = !vlp_nofast("simd");
     fa->konst = 1;
     for (int i = 0; i < VLS_NFIELDS; i++)
         if (!is_const(pf, i, &fa->f[i]) && i >= 1 && i <= 7)
@@ -342,8 +339,7 @@ static void vmap_band(void *ctx, int band, int worker)
 void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
 {
     vlr_fast *fa = ob->fast;
-    const char *off = getenv("VL_NOFAST");
-    if (!fa || !c->cam.ortho || (off && !strcmp(off, "map")))
+    if (!fa || !c->cam.ortho || vlp_nofast("map"))
         return;
     const vlp_fast *f = fa->pf;
     const int *dim = unit_dim(f);
