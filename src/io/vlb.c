@@ -161,9 +161,8 @@ static vlenum read_header(hdr_reader *r, vlb_header *h, char why[VLI_WHY])
     if (next_entry(r) != 1 || !(h->type = type_of(r->line)))
         return vli_fail(why, ERR_FILEERROR, "bad voxel type '%s'", r->line);
     size_t n;
-    if (!vld_store_bytes(h->dim, h->k, h->type, &n))
-        return vli_fail(why, ERR_FILEERROR, "dimensions %d x %d x %d x %d overflow", h->dim[0],
-                        h->dim[1], h->dim[2], h->k);
+    if ((e = vli_raw_bytes(h->dim, h->k, h->type, &n, why)) != ERR_OK)
+        return e;
     if (n > r->limit || r->limit - n < r->pos)
         return vli_fail(why, ERR_FILEERROR, "file too short for its %zu bytes of data", n);
     h->bytes = n;
@@ -322,8 +321,9 @@ vlenum vli_vlb_write(const char *path, const vli_vlb *h, const void *data, char 
     size_t n;
     if (!vld_type_size(h->type) || !data || (h->endian != VL_BIG && h->endian != VL_LITTLE))
         return vli_fail(why, ERR_FILEERROR, "bad VLB description (type, byte order or data)");
-    if (!vld_store_bytes(h->dim, h->k, h->type, &n))
-        return vli_fail(why, ERR_FILEERROR, "bad VLB dimensions");
+    vlenum e = vli_raw_bytes(h->dim, h->k, h->type, &n, why);
+    if (e != ERR_OK)
+        return e;
     if (h->has_cell && !(h->cell[0] > 0 && h->cell[1] > 0 && h->cell[2] > 0 && isfinite(h->cell[0])
                          && isfinite(h->cell[1]) && isfinite(h->cell[2])))
         return vli_fail(why, ERR_FILEERROR, "bad VLB cell sizes");

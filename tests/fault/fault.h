@@ -99,11 +99,11 @@ static inline void flt_no_temporaries(const char *dir)
 {
     DIR *d = opendir(dir);
     struct dirent *e;
-    while (d && (e = readdir(d)) != NULL)
+    assert_non_null(d);
+    while ((e = readdir(d)) != NULL)
         if (strstr(e->d_name, ".tmp"))
             fail_msg("a temporary file was left in %s: %s", dir, e->d_name);
-    if (d)
-        closedir(d);
+    closedir(d);
 }
 
 #endif

@@ -5,7 +5,6 @@
  * out, data that looks like text); corrupt, truncated and overflowing
  * headers; failed writes that must leave an earlier file intact.
  */
-#include <dirent.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -14,6 +13,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "fault/fault.h"
 #include "testutil.h"
 #include "io/io.h"
 #include "util/util.h"
@@ -420,17 +420,6 @@ static void test_overflow_and_missing(void **state)
 /* ---- memory and failed writes ---------------------------------------------- */
 
 /* no temporary file left in the scratch folder */
-static void assert_no_temporaries(void)
-{
-    DIR *dir = opendir(vlt_dir());
-    assert_non_null(dir);
-    struct dirent *e;
-    while ((e = readdir(dir)))
-        if (strstr(e->d_name, ".tmp"))
-            fail_msg("temporary left: %s", e->d_name);
-    closedir(dir);
-}
-
 static void test_out_of_memory(void **state)
 {
     (void)state;
@@ -452,7 +441,7 @@ static void test_out_of_memory(void **state)
         char *old = vlt_read_file(path, &len);
         assert_true(len == 3 && memcmp(old, "old", 3) == 0);
         free(old);
-        assert_no_temporaries();
+        flt_no_temporaries(vlt_dir());
     }
     assert_true(n > 1);
     /* and of a read */
@@ -487,7 +476,7 @@ static void test_failed_writes(void **state)
     /* a folder in the way of the rename: nothing is left behind */
     mkdir(vlt_path("a-folder.vlb"), 0755);
     assert_int_equal(vli_vlb_write(vlt_path("a-folder.vlb"), &h, four, NULL), ERR_FILEERROR);
-    assert_no_temporaries();
+    flt_no_temporaries(vlt_dir());
 
     /* bad descriptions */
     vli_vlb b = h;
