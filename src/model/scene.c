@@ -164,6 +164,11 @@ static void object_region(vls_object *o)
             }
         }
     }
+    vls_region_margin(o);
+}
+
+void vls_region_margin(vls_object *o)
+{
     for (int a = 0; a < 3; a++) {
         o->elo[a] = o->dlo[a] - VLS_EPS;
         o->ehi[a] = o->dhi[a] + VLS_EPS;

@@ -165,6 +165,9 @@ int vls_prepare(vls_scene *s);
  * Infinite for an infinite box: no samples. */
 #define VLS_MAX_SAMPLES (1 << 20)
 double vls_march_step(const vls_object *o);
+/* o's elo, ehi from its region dlo .. dhi (vls_prepare makes both; a
+ * region set by hand needs this too). */
+void vls_region_margin(vls_object *o);
 /* The length of the diagonal of o's world box (vls_prepare). */
 double vls_diagonal(const vls_object *o);
 

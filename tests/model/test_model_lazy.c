@@ -146,9 +146,9 @@ static void bench_init(bench *b)
     vl_mat_identity(&b->o->inv);
     for (int a = 0; a < 3; a++) {
         b->o->dlo[a] = 0, b->o->dhi[a] = 1;
-        b->o->elo[a] = -VLS_EPS, b->o->ehi[a] = 1 + VLS_EPS;   /* as object_region leaves them */
         b->o->lo[a] = 0, b->o->hi[a] = 1;
     }
+    vls_region_margin(b->o);
     int dim[3] = {4, 3, 2};
     assert_int_equal(vld_store_new(&b->store, dim, 1, VL_DOUBLE), ERR_OK);
     double *v = b->store->data;
