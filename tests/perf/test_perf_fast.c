@@ -357,6 +357,12 @@ static void test_threads(void **state)
     free(b);
 }
 
+/* Voxel (i, j, k) of a volume of n voxels a side, x fastest. */
+static size_t voxel(const int n[3], int i, int j, int k)
+{
+    return ((size_t)k * (size_t)n[1] + (size_t)j) * (size_t)n[0] + (size_t)i;
+}
+
 /* The cells' bits and the blocks' bounds (model/fast.c) against their
  * definitions, for volumes wide enough to be taken in two runs, one voxel
  * thin along each axis, and the usual one: with the opacity 0 up to 25
@@ -380,7 +386,7 @@ static void test_clear_cells(void **state)
                 for (int i = 0; i < n[0]; i++) {
                     double v = d == nd - 1 ? density(i, j, k)
                                            : (i * 7 + j * 13 + k * 29) % 37 + (i % 50 == 3) * 200;
-                    u[((size_t)k * n[1] + j) * n[0] + i] = (unsigned char)v;
+                    u[voxel(n, i, j, k)] = (unsigned char)v;
                 }
         assert_true(rt_write_vlb(vlt_path("cells.vlb"), n[0], n[1], n[2], u));
         vlInit();
@@ -409,7 +415,7 @@ static void test_clear_cells(void **state)
                         int c[3] = {i + (m & 1), j + (m >> 1 & 1), k + (m >> 2)};
                         for (int a = 0; a < 3; a++)
                             c[a] = c[a] < n[a] ? c[a] : n[a] - 1;
-                        int v = u[((size_t)c[2] * n[1] + c[1]) * n[0] + c[0]];
+                        int v = u[voxel(n, c[0], c[1], c[2])];
                         top = v > top ? v : top;
                     }
                     size_t cell = ((size_t)k * cd[1] + j) * cd[0] + i;
@@ -444,7 +450,7 @@ static void test_clear_cells(void **state)
                     for (int k = lo[2]; k <= hi[2]; k++)
                         for (int j = lo[1]; j <= hi[1]; j++)
                             for (int i = lo[0]; i <= hi[0]; i++) {
-                                int v = u[((size_t)k * n[1] + j) * n[0] + i];
+                                int v = u[voxel(n, i, j, k)];
                                 top = v > top ? v : top;
                             }
                     size_t bi = ((size_t)bz * f->bdim[1] + by) * f->bdim[0] + bx;
