@@ -38,6 +38,19 @@ if(VLIB_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
+# ---- optional dependencies --------------------------------------------------
+find_package(PkgConfig)
+set(VLIB_HAVE_STB OFF)
+if(PkgConfig_FOUND)
+  pkg_check_modules(STB IMPORTED_TARGET stb)
+  if(STB_FOUND)
+    set(VLIB_HAVE_STB ON)
+  endif()
+endif()
+if(NOT VLIB_HAVE_STB)
+  message(STATUS "vlib: stb not found (libstb-dev): images other than PPM/PGM are left out")
+endif()
+
 # ==== fuzzing (fuzz/) ==================================== begin of block ====
 # VLIB_FUZZ=ON (clang only) instruments everything built here for libFuzzer
 # (coverage) with AddressSanitizer and UndefinedBehaviorSanitizer, and
@@ -55,16 +68,15 @@ if(VLIB_FUZZ)
                    $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,SHARED_LIBRARY>:-shared-libasan>)
 endif()
 # stb compiled in (fuzz/stb.c), instrumented like the rest, for the fuzz
-# targets and the fuzz regression test (tests/fault), when its headers are
-# there (VFZ_STB: its objects, else empty); built only for them
-find_path(VFZ_STB_INCLUDE stb/stb_image.h)
+# targets and the fuzz regression test (tests/fault), when the library has
+# stb (VFZ_STB: its objects, else empty); built only for them
 set(VFZ_STB "")
-if(VFZ_STB_INCLUDE)
+if(VLIB_HAVE_STB)
   add_library(vfz_stb OBJECT EXCLUDE_FROM_ALL fuzz/stb.c)
   # stb_image_write shifts signed ints left past their range (a JPEG's
   # bit buffer): undefined, harmless with gcc and clang; not what we hunt
   target_compile_options(vfz_stb PRIVATE -w -fno-sanitize=shift-base)
-  target_include_directories(vfz_stb PRIVATE ${VFZ_STB_INCLUDE})
+  target_link_libraries(vfz_stb PRIVATE PkgConfig::STB)
   set(VFZ_STB $<TARGET_OBJECTS:vfz_stb>)
 endif()
 if(VLIB_FUZZ)
@@ -74,20 +86,7 @@ endif()
 # ==== fuzzing (fuzz/) ====================================== end of block ====
 
 find_package(Threads REQUIRED)
-find_package(PkgConfig)
 find_library(M_LIB m)
-
-# ---- optional dependencies --------------------------------------------------
-set(VLIB_HAVE_STB OFF)
-if(PkgConfig_FOUND)
-  pkg_check_modules(STB IMPORTED_TARGET stb)
-  if(STB_FOUND)
-    set(VLIB_HAVE_STB ON)
-  endif()
-endif()
-if(NOT VLIB_HAVE_STB)
-  message(STATUS "vlib: stb not found (libstb-dev): images other than PPM/PGM are left out")
-endif()
 
 # ==== volume formats (src/io) ========================== begin of block ====
 # NIfTI, NRRD and compressed MetaImage.  Found by hand, not through NIFTIConfig.cmake or
