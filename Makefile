@@ -57,8 +57,9 @@ check: deps-check build
 # ---- reliability (fuzz/, tests/fault, tests/slow) ---------------------------
 # make check also runs the whole suite built with AddressSanitizer and
 # UndefinedBehaviorSanitizer (ASAN_BUILD; its leak checker covers the fault
-# tests), the render tests built with ThreadSanitizer (TSAN_BUILD), and each
-# libFuzzer target for FUZZ_CHECK_SECONDS (FUZZ_BUILD, clang).
+# tests), the render tests and the thread pool's built with ThreadSanitizer
+# (TSAN_BUILD), and each libFuzzer target for FUZZ_CHECK_SECONDS (FUZZ_BUILD,
+# clang).
 #   make fuzz      each fuzz target for FUZZ_SECONDS (crashes: FUZZ_BUILD/fuzz/artifacts)
 #   make valgrind  each example under valgrind memcheck, into OUT
 ASAN_BUILD ?= build-asan
@@ -73,7 +74,7 @@ SAN_ENV = LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fault/lsan.supp \
           UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 FUZZ_CMAKE = -DVLIB_FUZZ=ON -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
              -DBUILD_TESTING=OFF -DVLIB_EXAMPLES=OFF -DVLIB_TOOLS=OFF -DVLIB_BENCH=OFF
-RENDER_TESTS = $(basename $(notdir $(wildcard tests/render/test_*.c)))
+TSAN_TESTS = $(basename $(notdir $(wildcard tests/render/test_*.c))) test_threads
 
 .PHONY: check-asan check-tsan check-fuzz fuzz fuzz-build valgrind deps-fuzz deps-valgrind
 
@@ -103,8 +104,9 @@ check-asan: deps-check $(ASAN_BUILD)/CMakeCache.txt
 	cd $(ASAN_BUILD) && $(SAN_ENV) ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j $(JOBS) -L '^mpi$$'
 
 check-tsan: deps $(TSAN_BUILD)/CMakeCache.txt
-	cmake --build $(TSAN_BUILD) -j $(JOBS) --target $(RENDER_TESTS)
-	cd $(TSAN_BUILD) && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -L render -j $(JOBS)
+	cmake --build $(TSAN_BUILD) -j $(JOBS) --target $(TSAN_TESTS)
+	cd $(TSAN_BUILD) && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -j $(JOBS) -L render
+	cd $(TSAN_BUILD) && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -R '^test_threads$$'
 
 fuzz-build: deps-fuzz $(FUZZ_BUILD)/CMakeCache.txt
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)

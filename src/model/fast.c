@@ -376,10 +376,9 @@ typedef struct clear_job {
 /* Slabs 8 g .. 8 g + 7 (any thread): their bits start on a byte, and
  * their fine units are their own (8 is a multiple of VLP_FAST_FINE), so
  * no two items write the same byte. */
-static void clear_slabs(void *ctx, int g, int worker)
+static void clear_slabs(void *ctx, int g)
 {
     clear_job *job = ctx;
-    (void)worker;
     for (int k = 8 * g; k < 8 * g + 8 && k < job->f->cdim[2]; k++)
         clear_cells(job->f, k, job->top);
 }
@@ -463,13 +462,12 @@ static int shape(const vls_object *o, vlp_fast *f, const vlp_op **dop, int *norm
 /* ---- tables ------------------------------------------------------------------- */
 
 /* Slab k of the copy of the voxels (any thread). */
-static void copy_slab(void *ctx, int k, int worker)
+static void copy_slab(void *ctx, int k)
 {
     vlp_fast *f = ctx;
     const vld_dataset *d = f->ds;
     const vld_store *s = d->store;
     size_t X = (size_t)f->dim[0], n = (size_t)k * (size_t)f->dim[1] * X;
-    (void)worker;
     if (f->u8) {
         const uint8_t *src = (const uint8_t *)s->data + (size_t)d->channel + n * (size_t)s->k;
         if (s->k == 1)

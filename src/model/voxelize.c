@@ -72,12 +72,11 @@ static double coord(const vlvoxelize *vz, int a, int i)
     return vz->v1[a] + i * (vz->v2[a] - vz->v1[a]) / (vz->dim[a] - 1);
 }
 
-static void slab(void *ctx, int k, int worker)
+static void slab(void *ctx, int k)
 {
     const vox_job *j = ctx;
     const vlvoxelize *vz = j->vz;
     const vls_scene *s = j->s;
-    (void)worker;
     size_t rec = j->size * (size_t)j->k;
     unsigned char *dst = j->out + (size_t)k * vz->dim[0] * vz->dim[1] * rec;
     for (int y = 0; y < vz->dim[1]; y++)
@@ -95,10 +94,10 @@ static void slab(void *ctx, int k, int worker)
 
 typedef struct slabs_ctx { vox_job *j; int k0; } slabs_ctx;
 
-static void one_slab(void *ctx, int k, int worker)
+static void one_slab(void *ctx, int k)
 {
     const slabs_ctx *c = ctx;
-    slab(c->j, c->k0 + k, worker);
+    slab(c->j, c->k0 + k);
 }
 
 /* Slabs first .. first+count-1, on every core. */

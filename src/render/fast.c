@@ -296,7 +296,7 @@ typedef struct vmap_job {
 /* Band b (any thread): its slab's units into its own arrays (vm->lo and
  * vm->hi hold one set a band).  Each run of full units along axis a is
  * one box: a is not m, so the run's footprint is the union of its units'. */
-static void vmap_band(void *ctx, int band, int worker)
+static void vmap_band(void *ctx, int band)
 {
     const vmap_job *j = ctx;
     const vlp_fast *f = j->f;
@@ -306,7 +306,6 @@ static void vmap_band(void *ctx, int band, int worker)
     size_t st[3] = {1, (size_t)dim[0], (size_t)dim[0] * (size_t)dim[1]};
     float *ml = vm->lo + (size_t)band * j->cells, *mh = vm->hi + (size_t)band * j->cells;
     double lo[3], hi[3], end[3], r[4];
-    (void)worker;
     for (size_t i = 0; i < j->cells; i++) {
         ml[i] = INFINITY;
         mh[i] = -INFINITY;

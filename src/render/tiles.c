@@ -9,10 +9,11 @@
  *     number, renders that tile, and comes back until the numbers run out.
  *     Workers write disjoint pixels, so nothing is locked per pixel or per
  *     sample; the only lock guards the progress bar and is only tried.
- *  3. Workers: the calling thread and threads - 1 others, threads being
- *     vl_thread_count() (VL_THREADS, else the online cores), never more
- *     than there are tiles.  A thread that cannot be started just leaves
- *     its share to the others.
+ *  3. Workers: vl_thread_count() of them (VL_THREADS, else the online
+ *     cores), never more than there are tiles, run as the items of one
+ *     vl_parallel_for (util/threads.c: the calling thread and the pool's).
+ *     A worker that gets no thread of its own runs after another one
+ *     ends, and finds the tiles taken.
  *  4. Determinism: a pixel's value depends on nothing but the pixel (each
  *     ray is traced alone, sub-samples are averaged in a fixed order), so
  *     the image is the same for every thread count and schedule.
@@ -81,9 +82,11 @@ static void progress(queue *q, int done)
     pthread_mutex_unlock(&q->bar);
 }
 
-static void *work(void *arg)
+/* One worker (any item: each takes tiles until none are left). */
+static void work(void *arg, int item)
 {
     queue *q = arg;
+    (void)item;
     const vlr_job *j = q->job;
     vlr_worker w;
     if (vlr_worker_init(&w, j->c)) {
@@ -99,7 +102,6 @@ static void *work(void *arg)
         }
         vlr_worker_free(&w);
     }
-    return NULL;
 }
 
 vlenum vlr_run(const vlr_job *job)
@@ -116,18 +118,7 @@ vlenum vlr_run(const vlr_job *job)
     pthread_mutex_init(&q.bar, NULL);
 
     int threads = vl_thread_count();
-    if (threads > q.n)
-        threads = q.n;
-    pthread_t tid[256];
-    int started = 0;
-    for (int i = 1; i < threads; i++) {
-        if (pthread_create(&tid[started], NULL, work, &q) != 0)
-            break;
-        started++;
-    }
-    work(&q);
-    for (int i = 0; i < started; i++)
-        pthread_join(tid[i], NULL);
+    vl_parallel_for(threads < q.n ? threads : q.n, threads, work, &q);
     if (q.shown)
         fputc('\n', stderr);
     pthread_mutex_destroy(&q.bar);

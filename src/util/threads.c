@@ -1,16 +1,31 @@
 /*
  * threads.c - the work queue every parallel loop of vlib uses (render
- * tiles, voxelisation slabs): items handed out in order through one atomic
- * counter to a fixed set of workers, the calling thread among them.  Which
- * worker takes an item never changes what the item computes, so results do
- * not depend on the thread count.
+ * tiles, voxelisation slabs, an object's preparation): items handed out in
+ * order through one atomic counter to a set of workers, the calling thread
+ * among them.  Which worker takes an item never changes what the item
+ * computes, so results do not depend on the thread count.
+ *
+ * The workers besides the caller come from a pool: threads started when a
+ * loop first asks for them and kept, each asleep until the next loop.  A
+ * render runs two loops a frame (the view map, the tiles); starting and
+ * joining threads for each cost about 0.1 ms of the frame's serial part
+ * (pthread_create 30-50 us on the caller, 50-65 us before the thread runs,
+ * 30 us to join), where waking a waiting thread costs a futex call.
+ *
+ * One loop uses the pool at a time.  A loop that finds it in use (a loop
+ * inside a worker, or another application thread's loop) runs on its
+ * calling thread alone, which computes the same.  The pool's threads stay
+ * until the process exits; a child of fork() starts with an empty pool.
  */
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <unistd.h>
 
 #include "util/util.h"
+
+#define VL_MAX_THREADS 256
 
 int vl_thread_count(void)
 {
@@ -18,53 +33,124 @@ int vl_thread_count(void)
     if (e && *e) {
         int n = atoi(e);
         if (n >= 1)
-            return n > 256 ? 256 : n;
+            return n > VL_MAX_THREADS ? VL_MAX_THREADS : n;
     }
     long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n < 1 ? 1 : n > 256 ? 256 : (int)n;
+    return n < 1 ? 1 : n > VL_MAX_THREADS ? VL_MAX_THREADS : (int)n;
 }
 
-typedef struct queue {
+typedef struct loop {
     atomic_int next;
     int n;
-    void (*fn)(void *ctx, int item, int worker);
+    void (*fn)(void *ctx, int item);
     void *ctx;
-} queue;
+} loop;
 
-typedef struct worker_arg { queue *q; int id; } worker_arg;
-
-static void *work(void *arg)
+static void run(loop *l)
 {
-    worker_arg *w = arg;
     for (;;) {
-        int item = atomic_fetch_add(&w->q->next, 1);
-        if (item >= w->q->n)
+        int item = atomic_fetch_add(&l->next, 1);
+        if (item >= l->n)
             break;
-        w->q->fn(w->q->ctx, item, w->id);
+        l->fn(l->ctx, item);
+    }
+}
+
+/* The pool.  `use` is held by the caller whose loop the pool runs; `lock`
+ * guards the rest.  Thread i (1 .. size) waits on its own slot, so a loop
+ * wakes only the threads it asks for: it raises their slots' go. */
+typedef struct slot {
+    pthread_cond_t wake;
+    unsigned go, seen;            /* loops offered to the thread, loops it took */
+} slot;
+
+static struct {
+    pthread_mutex_t use, lock;
+    pthread_cond_t idle;          /* busy fell to 0 */
+    int size, busy;
+    loop *l;
+    slot s[VL_MAX_THREADS];
+    pthread_once_t once;
+} pool = {PTHREAD_MUTEX_INITIALIZER, PTHREAD_MUTEX_INITIALIZER, PTHREAD_COND_INITIALIZER,
+          .once = PTHREAD_ONCE_INIT};
+
+static void *pool_thread(void *arg)
+{
+    slot *s = arg;
+    pthread_mutex_lock(&pool.lock);
+    for (;;) {
+        while (s->go == s->seen)
+            pthread_cond_wait(&s->wake, &pool.lock);
+        s->seen = s->go;
+        loop *l = pool.l;
+        pthread_mutex_unlock(&pool.lock);
+        run(l);
+        pthread_mutex_lock(&pool.lock);
+        if (--pool.busy == 0)
+            pthread_cond_signal(&pool.idle);
     }
     return NULL;
 }
 
-int vl_parallel_for(int n, int threads, void (*fn)(void *ctx, int item, int worker), void *ctx)
+/* fork() copies only the calling thread: the child's pool is empty. */
+static void pool_after_fork(void)
 {
-    queue q = {.n = n, .fn = fn, .ctx = ctx};
-    atomic_init(&q.next, 0);
+    pool.use = (pthread_mutex_t)PTHREAD_MUTEX_INITIALIZER;
+    pool.lock = (pthread_mutex_t)PTHREAD_MUTEX_INITIALIZER;
+    pool.idle = (pthread_cond_t)PTHREAD_COND_INITIALIZER;
+    pool.size = pool.busy = 0;
+}
+
+static void pool_register(void) { pthread_atfork(NULL, NULL, pool_after_fork); }
+
+/* Grow the pool towards n threads (lock held); a thread that cannot be
+ * started leaves the pool smaller, and its share to the others. */
+static void pool_grow(int n)
+{
+    pthread_once(&pool.once, pool_register);
+    pthread_attr_t at;
+    if (pool.size >= n || pthread_attr_init(&at) != 0)
+        return;
+    pthread_attr_setdetachstate(&at, PTHREAD_CREATE_DETACHED);
+    while (pool.size < n) {
+        slot *s = &pool.s[pool.size + 1];
+        pthread_t t;
+        s->go = s->seen = 0;
+        if (pthread_cond_init(&s->wake, NULL) != 0)
+            break;
+        if (pthread_create(&t, &at, pool_thread, s) != 0) {
+            pthread_cond_destroy(&s->wake);
+            break;
+        }
+        pool.size++;
+    }
+    pthread_attr_destroy(&at);
+}
+
+void vl_parallel_for(int n, int threads, void (*fn)(void *ctx, int item), void *ctx)
+{
+    loop l = {.n = n, .fn = fn, .ctx = ctx};
+    atomic_init(&l.next, 0);
     if (threads > n)
         threads = n;
-    if (threads < 1)
-        threads = 1;
-    pthread_t tid[256];
-    worker_arg args[256];
-    int started = 0;
-    for (int i = 1; i < threads; i++) {
-        args[i] = (worker_arg){&q, i};
-        if (pthread_create(&tid[i], NULL, work, &args[i]) != 0)
-            break;
-        started = i;
+    if (threads < 2 || pthread_mutex_trylock(&pool.use) != 0) {
+        run(&l);
+        return;
     }
-    args[0] = (worker_arg){&q, 0};
-    work(&args[0]);
-    for (int i = 1; i <= started; i++)
-        pthread_join(tid[i], NULL);
-    return threads == 1 || started > 0;
+    pthread_mutex_lock(&pool.lock);
+    pool_grow(threads - 1 < VL_MAX_THREADS - 1 ? threads - 1 : VL_MAX_THREADS - 1);
+    pool.l = &l;
+    pool.busy = threads - 1 < pool.size ? threads - 1 : pool.size;
+    int helpers = pool.busy;
+    for (int i = 1; i <= helpers; i++)
+        pool.s[i].go++;
+    pthread_mutex_unlock(&pool.lock);
+    for (int i = 1; i <= helpers; i++)   /* after the unlock: a woken thread need not wait for it */
+        pthread_cond_signal(&pool.s[i].wake);
+    run(&l);
+    pthread_mutex_lock(&pool.lock);
+    while (pool.busy > 0)
+        pthread_cond_wait(&pool.idle, &pool.lock);
+    pthread_mutex_unlock(&pool.lock);
+    pthread_mutex_unlock(&pool.use);
 }

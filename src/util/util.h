@@ -87,11 +87,11 @@ void vl_mat_box(double lo_out[3], double hi_out[3], const vl_mat4 *a,
 /* ---- threads ------------------------------------------------------------ */
 /* Worker threads to use: VL_THREADS if set (>= 1), else the online cores. */
 int vl_thread_count(void);
-/* Run fn(ctx, item, worker) for item 0..n-1 on up to `threads` threads
- * (the calling thread is worker 0); items are handed out in order through
- * an atomic counter.  Returns 0 if no thread could be started (then it ran
- * everything on the calling thread). */
-int vl_parallel_for(int n, int threads, void (*fn)(void *ctx, int item, int worker), void *ctx);
+/* Run fn(ctx, item) for item 0..n-1 on up to `threads` threads, the
+ * calling thread among them (threads.c's pool gives the others); items are
+ * handed out in order through an atomic counter.  Fewer threads, down to
+ * the caller alone, when no more can be had. */
+void vl_parallel_for(int n, int threads, void (*fn)(void *ctx, int item), void *ctx);
 
 static inline double vl_clamp(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
 

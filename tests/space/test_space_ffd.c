@@ -341,11 +341,10 @@ typedef struct par_job {
     int ok[64];
 } par_job;
 
-static void par_item(void *ctx, int item, int worker)
+static void par_item(void *ctx, int item)
 {
     par_job *j = ctx;
     double q[3];
-    (void)worker;
     vlp_ffd_eval(j->d, j->u[item], q);
     j->ok[item] = vlp_ffd_invert(j->d, q, j->got[item]);
 }

@@ -1,0 +1,118 @@
+/*
+ * test_threads.c - vl_parallel_for (util/threads.c) and its pool of kept
+ * threads: every item runs once for any thread count, loops follow one
+ * another without a lost wake-up, a loop inside an item runs (on its
+ * caller) instead of waiting for the pool it is in, and a child of fork()
+ * gets threads of its own.  Also built with ThreadSanitizer (make
+ * check-tsan), which leaves the fork out.
+ */
+#include <signal.h>
+#include <stdatomic.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "testutil.h"
+#include "util/util.h"
+
+#define ITEMS 1000
+
+typedef struct counts {
+    atomic_int ran[ITEMS];
+    int n;
+} counts;
+
+static void count_item(void *ctx, int item)
+{
+    counts *c = ctx;
+    atomic_fetch_add(&c->ran[item], 1);
+}
+
+/* Each of n items run exactly once by a loop on `threads` threads. */
+static int once_each(int n, int threads)
+{
+    static counts c;
+    for (int i = 0; i < ITEMS; i++)
+        atomic_store(&c.ran[i], 0);
+    vl_parallel_for(n, threads, count_item, &c);
+    for (int i = 0; i < ITEMS; i++)
+        if (atomic_load(&c.ran[i]) != (i < n))
+            return 0;
+    return 1;
+}
+
+static void test_every_item_once(void **state)
+{
+    (void)state;
+    for (int threads = 1; threads <= 5; threads++) {
+        assert_true(once_each(ITEMS, threads));
+        assert_true(once_each(3, threads));   /* fewer items than threads */
+        assert_true(once_each(0, threads));
+    }
+    assert_true(once_each(ITEMS, 300));   /* past the pool's limit */
+}
+
+static void test_loops_back_to_back(void **state)
+{
+    (void)state;
+    for (int k = 0; k < 2000; k++)
+        assert_true(once_each(1 + k % 7, 2 + k % 3));
+}
+
+typedef struct nest {
+    atomic_int inner[8];
+} nest;
+
+static void inner_item(void *ctx, int item)
+{
+    atomic_fetch_add(&((atomic_int *)ctx)[item], 1);
+}
+
+static void outer_item(void *ctx, int item)
+{
+    nest *n = ctx;
+    atomic_int local[4] = {0};
+    vl_parallel_for(4, 4, inner_item, local);   /* the pool is busy: on this thread */
+    int ok = 1;
+    for (int i = 0; i < 4; i++)
+        ok &= atomic_load(&local[i]) == 1;
+    atomic_store(&n->inner[item], ok);
+}
+
+static void test_loop_inside_a_loop(void **state)
+{
+    (void)state;
+    static nest n;
+    vl_parallel_for(8, 3, outer_item, &n);
+    for (int i = 0; i < 8; i++)
+        assert_int_equal(atomic_load(&n.inner[i]), 1);
+}
+
+static void test_fork_child_has_threads(void **state)
+{
+    (void)state;
+#if defined(__SANITIZE_THREAD__)
+    skip();   /* ThreadSanitizer ends a child of a threaded fork that starts threads */
+#endif
+    assert_true(once_each(ITEMS, 2));   /* the pool has a thread now */
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        alarm(20);   /* a child waiting on its parent's threads would hang: fail instead */
+        _exit(once_each(ITEMS, 2) && once_each(ITEMS, 4) ? 0 : 1);
+    }
+    int status = 0;
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_item_once),
+        cmocka_unit_test(test_loops_back_to_back),
+        cmocka_unit_test(test_loop_inside_a_loop),
+        cmocka_unit_test(test_fork_child_has_threads),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
