@@ -1,7 +1,8 @@
 /*
  * fast.h - what the two files of the fast path share (fast.c: the loops;
  * fast_simd.c: the AVX2 scan that finds, eight MIP samples at a time, the
- * samples worth evaluating exactly).
+ * samples worth evaluating exactly, and the AVX2 shading of four DVR
+ * samples at once).
  *
  * The scan works in float and is only a filter: it drops a sample only
  * when its float value lies below the greatest value so far, or below
@@ -65,6 +66,19 @@ typedef struct vlr_vmap {
                                      both are not empty (a summed-area table) */
 } vlr_vmap;
 
+/* What the AVX2 shading of a lean object's samples reads (vlr_shade4):
+ * uint8 voxels, constant fields, directional lights. */
+typedef struct vlr_lean {
+    const uint8_t *u8;
+    int sy, sz;                   /* voxel strides along y and z (along x: 1) */
+    double nm[3][3];              /* vlr_fast's */
+    double kd, ks, c[3];          /* fields KD, KS and R G B */
+    int ne;                       /* field N (0 when <= 0): whole, 0 .. 64 */
+    int flip;                     /* VL_FLIPNORMALS */
+    int n_lights;
+    const vlr_light *lights;
+} vlr_lean;
+
 /* An object's fast path: its program's fast form, and what the view adds
  * to it (vlr_fast_setup, vlr_fast_view). */
 typedef struct vlr_fast {
@@ -78,13 +92,15 @@ typedef struct vlr_fast {
     int cmax[3];                  /* the last cell (n - 2; 0 when n = 1) */
     double cmaxd[3];              /* the same, for place() */
     int simd;                     /* VL_NOFAST=simd unset: place() places x and y as
-                                     an SSE2 pair, and the scans may run */
+                                     an SSE2 pair, and the scans and vlr_shade4 may run */
     int n[3];
     ptrdiff_t st[3];              /* element offset of the next voxel (0 when n = 1) */
     int simd_mip;                 /* the scan serves MIP (a non-decreasing opacity) */
     double delta;                 /* bound on a float value's error (v units) */
     double vstart;                /* MIP: below this value the opacity is <= 0 */
     vlr_scan scan;                /* the scan's object part (the ray part per ray) */
+    int shade4;                   /* DVR samples are shaded four at once: vlr_shade4 */
+    vlr_lean lean4;
     vlr_vmap *vmap;               /* NULL: no orthographic view, or no memory for it */
 } vlr_fast;
 
@@ -96,7 +112,22 @@ typedef struct vlr_fast {
  * a lower value may have the same opacity and then be the pick. */
 unsigned vlr_scan8_min(const vlr_scan *sc, long k, int valid, float min, float delta);
 
-/* Whether this processor runs the scan (AVX2 and FMA). */
+/* Up to four samples of a ray waiting for their colours (fast.c). */
+typedef struct vlr_batch {
+    int n;
+    int off[4];                   /* each cell's first voxel; the cell at least a
+                                     voxel inside the volume on every side */
+    double t[4][3];               /* the upper corners' weights */
+    float kk[4];                  /* each sample's weight in the ray's colour */
+} vlr_batch;
+
+/* The colours of b's samples of a lean object: fast.c's colour_lean with
+ * the same operations in the same order lane by lane, so the same bits.
+ * amb: the ray's ambient term; H: each light's half vector (3 doubles). */
+void vlr_shade4(const vlr_lean *ln, const double amb[3], const double *H, const vlr_batch *b,
+                float col[4][3]);
+
+/* Whether this processor runs the scan and the shading (AVX2 and FMA). */
 int vlr_simd_ok(void);
 
 #endif

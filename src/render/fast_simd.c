@@ -9,6 +9,14 @@
  * VLP_FAST_PAD spare bytes, so a load at the last voxel stays inside).
  * Compiled for AVX2 through function attributes; fast.c calls these only
  * when vlr_simd_ok() says the processor has it.
+ *
+ * vlr_shade4 is fast.c's colour_lean for four samples, in double, each
+ * lane doing the scalar code's operations in its order: compiled for AVX2
+ * without FMA, so that no multiply and add are fused, the lanes' results
+ * are the scalar results bit for bit (tests/perf compares the images with
+ * VL_NOFAST=simd).  Its twelve gathers read, for each sample, the 32
+ * voxels of the gradient as rows of four bytes starting a voxel before
+ * the cell along x.
  */
 #include <math.h>
 
@@ -125,6 +133,164 @@ __attribute__((target("avx2,fma"))) unsigned vlr_scan8_min(const vlr_scan *sc, l
     }
     __m256 thr = _mm256_max_ps(_mm256_sub_ps(m, _mm256_set1_ps(2 * delta)), _mm256_set1_ps(min));
     return (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(v, thr, _CMP_GE_OQ));
+}
+
+/* ---- the lean shading of four samples ---------------------------------------- */
+
+#define SHADE4 __attribute__((target("avx2")))
+
+/* Byte b (0 .. 3) of each lane's dword, as doubles. */
+SHADE4 static inline __m256d byte_pd(__m128i g, int b)
+{
+    return _mm256_cvtepi32_pd(_mm_and_si128(_mm_srli_epi32(g, 8 * b), _mm_set1_epi32(0xff)));
+}
+
+/* (double)(byte a - byte c) of each lane: fast.c's DIFF_U8. */
+SHADE4 static inline __m256d diff_pd(__m128i ga, int a, __m128i gc, int c)
+{
+    __m128i m = _mm_set1_epi32(0xff);
+    __m128i x = _mm_and_si128(_mm_srli_epi32(ga, 8 * a), m);
+    __m128i y = _mm_and_si128(_mm_srli_epi32(gc, 8 * c), m);
+    return _mm256_cvtepi32_pd(_mm_sub_epi32(x, y));
+}
+
+/* u d1 + t d2: fast.c's ROW. */
+SHADE4 static inline __m256d row_pd(__m256d u, __m256d d1, __m256d t, __m256d d2)
+{
+    return _mm256_add_pd(_mm256_mul_pd(u, d1), _mm256_mul_pd(t, d2));
+}
+
+/* a (b r0 + c r1) + d (b r2 + c r3): how fast.c's GRADIENT combines rows. */
+SHADE4 static inline __m256d blend_rows(__m256d a, __m256d d, __m256d b, __m256d c, __m256d r0,
+                                        __m256d r1, __m256d r2, __m256d r3)
+{
+    __m256d lo = _mm256_add_pd(_mm256_mul_pd(b, r0), _mm256_mul_pd(c, r1));
+    __m256d hi = _mm256_add_pd(_mm256_mul_pd(b, r2), _mm256_mul_pd(c, r3));
+    return _mm256_add_pd(_mm256_mul_pd(a, lo), _mm256_mul_pd(d, hi));
+}
+
+SHADE4 static inline __m256d dot_pd(const __m256d a[3], const double b[3])
+{
+    __m256d s = _mm256_add_pd(_mm256_mul_pd(a[0], _mm256_set1_pd(b[0])),
+                              _mm256_mul_pd(a[1], _mm256_set1_pd(b[1])));
+    return _mm256_add_pd(s, _mm256_mul_pd(a[2], _mm256_set1_pd(b[2])));
+}
+
+/* The gradient of four inner samples: fast.c's GRADIENT.  g[j][z] holds,
+ * per lane, voxels x = -1 .. 2 of row y = j - 1, z (0, 1) of the cell;
+ * zl, zh those of rows z = -1 and z = 2 at y = 0, 1. */
+SHADE4 static void gradient4(const vlr_lean *ln, __m128i off, const __m256d t[3], __m256d grad[3])
+{
+    const int *b = (const int *)(const void *)(ln->u8 - 1);
+    __m128i g[4][2], zl[2], zh[2];
+    for (int j = 0; j < 4; j++)
+        for (int z = 0; z < 2; z++)
+            g[j][z] = _mm_i32gather_epi32(
+                b, _mm_add_epi32(off, _mm_set1_epi32((j - 1) * ln->sy + z * ln->sz)), 1);
+    for (int y = 0; y < 2; y++) {
+        zl[y] = _mm_i32gather_epi32(b, _mm_add_epi32(off, _mm_set1_epi32(y * ln->sy - ln->sz)), 1);
+        zh[y] = _mm_i32gather_epi32(b, _mm_add_epi32(off, _mm_set1_epi32(y * ln->sy + 2 * ln->sz)), 1);
+    }
+    __m256d one = _mm256_set1_pd(1);
+    __m256d tx = t[0], ty = t[1], tz = t[2];
+    __m256d ux = _mm256_sub_pd(one, tx), uy = _mm256_sub_pd(one, ty), uz = _mm256_sub_pd(one, tz);
+    __m256d r[4];
+    /* along x, rows (y, z) = (0, 0), (1, 0), (0, 1), (1, 1): p[1] - p[-1], p[2] - p[0] */
+    for (int i = 0; i < 4; i++) {
+        __m128i q = g[1 + (i & 1)][i >> 1];
+        r[i] = row_pd(ux, diff_pd(q, 2, q, 0), tx, diff_pd(q, 3, q, 1));
+    }
+    grad[0] = blend_rows(uz, tz, uy, ty, r[0], r[1], r[2], r[3]);
+    /* along y, rows (x, z) = (0, 0), (1, 0), (0, 1), (1, 1) */
+    for (int i = 0; i < 4; i++) {
+        int x = 1 + (i & 1), z = i >> 1;
+        r[i] = row_pd(uy, diff_pd(g[2][z], x, g[0][z], x), ty, diff_pd(g[3][z], x, g[1][z], x));
+    }
+    grad[1] = blend_rows(uz, tz, ux, tx, r[0], r[1], r[2], r[3]);
+    /* along z, rows (x, y) = (0, 0), (1, 0), (0, 1), (1, 1) */
+    for (int i = 0; i < 4; i++) {
+        int x = 1 + (i & 1), y = i >> 1;
+        r[i] = row_pd(uz, diff_pd(g[1 + y][1], x, zl[y], x), tz, diff_pd(zh[y], x, g[1 + y][0], x));
+    }
+    grad[2] = blend_rows(uy, ty, ux, tx, r[0], r[1], r[2], r[3]);
+}
+
+/* max(x, 0)^e for a whole e: vlr_power's repeated squaring. */
+SHADE4 static inline __m256d power_pd(__m256d x, int e)
+{
+    __m256d r = _mm256_set1_pd(1), b = x;
+    for (int n = e; n; n >>= 1, b = _mm256_mul_pd(b, b))
+        if (n & 1)
+            r = _mm256_mul_pd(r, b);
+    return r;
+}
+
+/* vlr_clamp01 of each lane, as floats: v > 0 ? (v < 1 ? v : 1) : 0. */
+SHADE4 static inline __m128 clamp01_ps(__m256d v)
+{
+    __m256d one = _mm256_set1_pd(1);
+    __m256d c = _mm256_blendv_pd(one, v, _mm256_cmp_pd(v, one, _CMP_LT_OQ));
+    return _mm256_cvtpd_ps(_mm256_and_pd(c, _mm256_cmp_pd(v, _mm256_setzero_pd(), _CMP_GT_OQ)));
+}
+
+SHADE4 void vlr_shade4(const vlr_lean *ln, const double amb[3], const double *H, const vlr_batch *b,
+                       float col[4][3])
+{
+    int k[4], o4[4];
+    for (int j = 0; j < 4; j++) {
+        k[j] = j < b->n ? j : 0;   /* lanes past n repeat the first sample */
+        o4[j] = b->off[k[j]];
+    }
+    __m256d tv[3], g[3], N[3], o[3];
+    for (int a = 0; a < 3; a++)
+        tv[a] = _mm256_setr_pd(b->t[k[0]][a], b->t[k[1]][a], b->t[k[2]][a], b->t[k[3]][a]);
+    gradient4(ln, _mm_loadu_si128((const __m128i *)(const void *)o4), tv, g);
+    for (int i = 0; i < 3; i++) {
+        N[i] = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(ln->nm[i][0]), g[0]),
+                                           _mm256_mul_pd(_mm256_set1_pd(ln->nm[i][1]), g[1])),
+                             _mm256_mul_pd(_mm256_set1_pd(ln->nm[i][2]), g[2]));
+        o[i] = _mm256_set1_pd(amb[i]);
+    }
+    __m256d len = _mm256_sqrt_pd(_mm256_add_pd(
+        _mm256_add_pd(_mm256_mul_pd(N[0], N[0]), _mm256_mul_pd(N[1], N[1])), _mm256_mul_pd(N[2], N[2])));
+    /* len > 0 and finite (len is >= 0 or NaN) */
+    __m256d lit = _mm256_and_pd(_mm256_cmp_pd(len, _mm256_setzero_pd(), _CMP_GT_OQ),
+                                _mm256_cmp_pd(len, _mm256_set1_pd(INFINITY), _CMP_LT_OQ));
+    if (_mm256_movemask_pd(lit)) {
+        __m256d s = _mm256_div_pd(_mm256_set1_pd(1), len), zero = _mm256_setzero_pd();
+        for (int i = 0; i < 3; i++)
+            N[i] = _mm256_mul_pd(N[i], s);
+        for (int l = 0; l < ln->n_lights; l++) {
+            const vlr_light *lt = &ln->lights[l];
+            __m256d nl = dot_pd(N, lt->l), nh = dot_pd(N, H + 3 * l);
+            if (ln->flip) {
+                __m256d f = _mm256_blendv_pd(_mm256_set1_pd(1), _mm256_set1_pd(-1),
+                                             _mm256_cmp_pd(nl, zero, _CMP_LT_OQ));
+                nl = _mm256_mul_pd(nl, f);
+                nh = _mm256_mul_pd(f, nh);
+            }
+            __m256d diff = _mm256_and_pd(_mm256_mul_pd(_mm256_set1_pd(ln->kd), nl),
+                                         _mm256_cmp_pd(nl, zero, _CMP_GT_OQ));
+            __m256d spec = zero;
+            if (ln->ks != 0)
+                spec = _mm256_mul_pd(_mm256_set1_pd(ln->ks),
+                                     power_pd(_mm256_and_pd(nh, _mm256_cmp_pd(nh, zero, _CMP_GT_OQ)), ln->ne));
+            /* vlr_phong's 0: neither term; then o is left as it is */
+            __m256d on = _mm256_and_pd(lit, _mm256_or_pd(_mm256_cmp_pd(diff, zero, _CMP_NEQ_UQ),
+                                                         _mm256_cmp_pd(spec, zero, _CMP_NEQ_UQ)));
+            for (int i = 0; i < 3; i++) {
+                __m256d add = _mm256_mul_pd(_mm256_set1_pd((double)lt->rgb[i]),
+                                            _mm256_add_pd(_mm256_mul_pd(diff, _mm256_set1_pd(ln->c[i])), spec));
+                o[i] = _mm256_blendv_pd(o[i], _mm256_add_pd(o[i], add), on);
+            }
+        }
+    }
+    float out[3][4];
+    for (int i = 0; i < 3; i++)
+        _mm_storeu_ps(out[i], clamp01_ps(o[i]));
+    for (int j = 0; j < b->n; j++)
+        for (int i = 0; i < 3; i++)
+            col[j][i] = out[i][j];
 }
 
 #else

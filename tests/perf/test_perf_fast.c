@@ -8,6 +8,8 @@
  * loops' image, and the image without the view map (VL_NOFAST=map), must
  * be the fast one's bytes.  The scenes cover DVR with and without
  * normals, lit and unlit, point and directional lights, vlFlipNormal,
+ * constant colours under directional lights (shaded four samples at once
+ * with AVX2, which must be seen to happen where the processor has it),
  * MIP with non-decreasing and other
  * transfer functions, ramps and lookup tables, nearest and trilinear
  * filters, uint8 and float data, normalisation, a step size other than
@@ -22,6 +24,7 @@
 #include "model/eval.h"
 #include "model/fast.h"
 #include "model/plan.h"
+#include "render/fast.h"
 #include "render/rtest.h"
 
 #define W 40
@@ -50,6 +53,12 @@ typedef struct scene {
     double step;                 /* 0: 1 */
     int second;                  /* a second object, general, beside the first */
     int ss;                      /* vlSuperSample (0: none) */
+    int lean;                    /* constant colours: R G B set, not mapped */
+    int lights;                  /* more directional lights, coloured */
+    int noflip;                  /* VL_FLIPNORMALS off */
+    int ks0;                     /* KS 0 */
+    double ne;                   /* N (0: 12, or 7.5 with the point light); < 0: 0 */
+    int pfm;                     /* the image as float RGB (fast.pfm), not read back */
 } scene;
 
 /* A blob of a few spheres over an empty background, with a bright slab
@@ -171,10 +180,12 @@ static void transform(const scene *sc)
 }
 
 /* Render sc with VL_NOFAST = nofast (NULL: unset) on `threads` threads;
- * the pixels (malloc'd).  fast: whether the object took the fast path. */
-static unsigned char *render(const scene *sc, const char *nofast, const char *threads, int *fast)
+ * the pixels (malloc'd).  fast: whether the object took the fast path;
+ * four: whether its samples are shaded four at once (vlr_shade4). */
+static unsigned char *render(const scene *sc, const char *nofast, const char *threads, int *fast,
+                             int *four)
 {
-    const char *out = vlt_path("fast.ppm");
+    const char *out = vlt_path(sc->pfm ? "fast.pfm" : "fast.ppm");
     if (nofast)
         setenv("VL_NOFAST", nofast, 1);
     else
@@ -193,10 +204,12 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
     vlBackground(0.1, 0.05, 0.15);
     vlAmbient(1, 0.9, 0.8, 0.6);
     vlDirectionalLight(0.3, -0.5, 1, 1, 1, 1, 0.9);
+    for (int l = 0; l < sc->lights; l++)
+        vlDirectionalLight(-0.6 + 0.5 * l, 0.8, 0.2 - 0.7 * l, 1 - 0.3 * l, 0.5, 0.2 + 0.3 * l, 0.6);
     if (sc->point)
         vlPointLight(-20, 40, -30, 1, 0.002, 0, 0.9, 0.8, 1, 0.8);
     vlToggle(VL_CASTSHADOWS | VL_RECEIVESHADOWS | VL_REFLECTOBJECTS, VL_FALSE);
-    vlToggle(VL_FLIPNORMALS, VL_TRUE);
+    vlToggle(VL_FLIPNORMALS, sc->noflip ? VL_FALSE : VL_TRUE);
     if (sc->unlit)
         vlToggle(VL_RECEIVELIGHT, VL_FALSE);
     vlRenderType(sc->mip ? VL_MIP : VL_DVR);
@@ -218,18 +231,26 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
         vlMap(VL_B, VL_F, 2, 1);
         vlSet(VL_KA, 1);
     } else {
-        vlMap(VL_R, VL_F, 2, 1);
+        if (sc->lean)
+            vlSet(VL_R, 0.9);
+        else
+            vlMap(VL_R, VL_F, 2, 1);
         vlSet(VL_G, 0.8);
         vlSet(VL_B, 0.6);
         vlSet(VL_KA, 0.3);
         vlSet(VL_KD, 0.6);
-        vlSet(VL_KS, 0.4);
-        vlSet(VL_N, sc->point ? 7.5 : 12);
+        vlSet(VL_KS, sc->ks0 ? 0 : 0.4);
+        vlSet(VL_N, sc->ne < 0 ? 0 : sc->ne > 0 ? sc->ne : sc->point ? 7.5 : 12);
     }
     vlEnd();
     assert_vlerror(ERR_OK);
     const vls_object *o = vla_g.scene->objects[0];
     *fast = o->an && o->an->fast;
+    vlr_ctx c;   /* the render's view of the object, made as the scene's vlEnd makes it */
+    assert_true(vls_prepare(vla_g.scene));
+    assert_true(vlr_ctx_init(&c, vla_g.scene));
+    *four = c.objs[0].fast && c.objs[0].fast->shade4;
+    vlr_ctx_free(&c);
     if (sc->second) {
         vlObject();                              /* general: a field function */
         vlScale(12, 30, 30);
@@ -243,6 +264,8 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
     vlEnd();
     unsetenv("VL_NOFAST");
     unsetenv("VL_THREADS");
+    if (sc->pfm)
+        return NULL;
     rt_img im;
     RT_READ(out, &im);
     assert_int_equal(im.w, W);
@@ -261,13 +284,25 @@ static int max_diff(const unsigned char *a, const unsigned char *b)
     return m;
 }
 
+/* The bytes of sc's float image (malloc'd; n of them) with VL_NOFAST = nofast. */
+static char *float_image(const scene *sc, const char *nofast, size_t *n)
+{
+    scene s = *sc;
+    int unused;
+    s.pfm = 1;
+    render(&s, nofast, "2", &unused, &unused);
+    char *b = vlt_read_file(vlt_path("fast.pfm"), n);
+    assert_non_null(b);
+    return b;
+}
+
 static void check(const scene *sc)
 {
-    int f_fast, f_scalar, f_general, f_nomap;
-    unsigned char *fast = render(sc, NULL, "2", &f_fast);
-    unsigned char *scalar = render(sc, "simd", "2", &f_scalar);
-    unsigned char *general = render(sc, "1", "2", &f_general);
-    unsigned char *nomap = render(sc, "map", "2", &f_nomap);
+    int f_fast, f_scalar, f_general, f_nomap, four, four_scalar, unused;
+    unsigned char *fast = render(sc, NULL, "2", &f_fast, &four);
+    unsigned char *scalar = render(sc, "simd", "2", &f_scalar, &four_scalar);
+    unsigned char *general = render(sc, "1", "2", &f_general, &unused);
+    unsigned char *nomap = render(sc, "map", "2", &f_nomap, &unused);
     int d1 = max_diff(fast, general), d2 = max_diff(scalar, general);
     int seen[256] = {0}, distinct = 0;
     for (int i = 0; i < W * H * 3; i++)
@@ -285,6 +320,21 @@ static void check(const scene *sc)
     assert_true(f_nomap);
     assert_memory_equal(fast, nomap, W * H * 3);
     assert_memory_equal(fast, scalar, W * H * 3);
+    /* four at once: lean DVR of a whole exponent on uint8 trilinear data,
+     * where the processor has AVX2, and never without the simd paths */
+    double ne = sc->ne < 0 ? 0 : sc->ne > 0 ? sc->ne : sc->point ? 7.5 : 12;
+    int lean = sc->lean && !sc->mip && !sc->unlit && !sc->no_normals && !sc->point &&
+               !sc->fdata && !sc->nearest && ne == floor(ne);
+    assert_int_equal(four, lean && vlr_simd_ok());
+    assert_false(four_scalar);
+    if (sc->lean) {   /* the colours' bits too, not only their bytes */
+        size_t n1, n2;
+        char *a = float_image(sc, NULL, &n1), *b = float_image(sc, "simd", &n2);
+        assert_int_equal(n1, n2);
+        assert_memory_equal(a, b, n1);
+        free(a);
+        free(b);
+    }
     free(nomap);
     free(fast);
     free(scalar);
@@ -327,6 +377,22 @@ static void test_dvr_unlit(void **state)
     check(SCENE(.name = "dvr super-sampled", .ss = 3, .xform = XF_MIRRORED));
 }
 
+static void test_dvr_lean(void **state)
+{
+    (void)state;
+    check(SCENE(.name = "dvr lean", .lean = 1));
+    check(SCENE(.name = "dvr lean, three lights, no flip, rotated", .lean = 1, .lights = 2,
+                .noflip = 1, .xform = XF_ROTATED));
+    check(SCENE(.name = "dvr lean, perspective, super-sampled", .lean = 1, .persp = 1, .ss = 2,
+                .xform = XF_FLIPAXIS));
+    check(SCENE(.name = "dvr lean, mirrored, KS 0, N 0", .lean = 1, .ks0 = 1, .ne = -1,
+                .xform = XF_MIRRORED));
+    check(SCENE(.name = "dvr lean, step 0.3, N 1", .lean = 1, .step = 0.3, .ne = 1));
+    check(SCENE(.name = "dvr lean, N 7.5: one at a time", .lean = 1, .ne = 7.5));
+    check(SCENE(.name = "dvr lean, nearest: one at a time", .lean = 1, .nearest = 1));
+    check(SCENE(.name = "dvr lean, float data: one at a time", .lean = 1, .fdata = 1));
+}
+
 static void test_mip(void **state)
 {
     (void)state;
@@ -349,8 +415,8 @@ static void test_threads(void **state)
 {
     (void)state;
     const scene *sc = SCENE(.name = "threads", .xform = XF_ROTATED, .point = 1);
-    int f1, f3;
-    unsigned char *a = render(sc, NULL, "1", &f1), *b = render(sc, NULL, "3", &f3);
+    int f1, f3, four;
+    unsigned char *a = render(sc, NULL, "1", &f1, &four), *b = render(sc, NULL, "3", &f3, &four);
     assert_true(f1 && f3);
     assert_memory_equal(a, b, W * H * 3);
     free(a);
@@ -475,7 +541,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dvr_lit),   cmocka_unit_test(test_dvr_data),
-        cmocka_unit_test(test_dvr_unlit), cmocka_unit_test(test_mip),
+        cmocka_unit_test(test_dvr_unlit), cmocka_unit_test(test_dvr_lean),
+        cmocka_unit_test(test_mip),
         cmocka_unit_test(test_threads),   cmocka_unit_test(test_clear_cells),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
