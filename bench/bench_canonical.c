@@ -13,6 +13,11 @@
  * vlEnd: preprocessing that does not depend on the view, outside the
  * timed region) and `MEM key=vlib_<mode>_<size> maxrss_kib=N` (the
  * process's peak resident memory).  VL_THREADS picks the thread count.
+ * VL_BENCH_THREADS="2,1" (a list) instead takes turns frame by frame: each
+ * count renders WARMUP + FRAMES frames, the first count's keys as above,
+ * the others' ending in _t<count>.  Frames side by side see the same
+ * machine, so a ratio of two counts' medians does not move with the load
+ * of the minute the way two runs one after the other do.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -23,6 +28,8 @@
 #include <time.h>
 
 #include <vlib.h>
+
+#define MAX_COUNTS 8
 
 static double now_ms(void)
 {
@@ -142,31 +149,49 @@ int main(int argc, char **argv)
     double d[3] = {D[0] * V[0], D[1] * V[1], D[2] * V[2]};
     vlMapping(1, VL_RAMP, 1, 4, ramp);
     vlMapping(2, VL_RAMP, 1, 3, mipmap);
+    /* the thread counts that take turns (none: VL_THREADS as it is) */
+    char counts[MAX_COUNTS][8];
+    int nc = 0;
+    const char *list = getenv("VL_BENCH_THREADS");
+    for (const char *c = list; c && *c && nc < MAX_COUNTS; c += strcspn(c, ","), c += *c == ',')
+        snprintf(counts[nc++], sizeof counts[0], "%.*s", (int)strcspn(c, ","), c);
+    int turns = nc > 0 ? nc : 1;
     if (parent)
-        printf("# vlib %s %d%s: eye (S E) for vlib's left-handed world; %d warm-up + %d frames\n",
-               argv[3], size, tag, warm, frames);
-    for (int i = 0; i < warm; i++)
-        frame(mip, argv[6], size, d);
-    double *prep = malloc(sizeof *prep * (size_t)(frames > 0 ? frames : 1) * 3), *cpu = prep + frames;
-    double *ms = cpu + frames;
-    for (int i = 0; i < frames; i++) {
-        ms[i] = frame(mip, argv[6], size, d);
-        prep[i] = last_prep;
-        cpu[i] = last_cpu;
+        printf("# vlib %s %d%s: eye (S E) for vlib's left-handed world; %d warm-up + %d frames%s%s\n",
+               argv[3], size, tag, warm, frames, nc ? ", taking turns on threads " : "",
+               nc ? list : "");
+    size_t n = (size_t)(frames > 0 ? frames : 1) * (size_t)turns;
+    double *prep = malloc(sizeof *prep * n * 3), *cpu = prep + n, *ms = cpu + n;
+    for (int i = 0; i < (warm + frames) * turns; i++) {
+        if (nc)
+            setenv("VL_THREADS", counts[i % nc], 1);
+        double t = frame(mip, argv[6], size, d);
+        if (i < warm * turns)
+            continue;
+        int j = i - warm * turns, k = (j % turns) * frames + j / turns;   /* count-major */
+        ms[k] = t;
+        prep[k] = last_prep;
+        cpu[k] = last_cpu;
     }
-    if (parent) {   /* slaves render the same frames and print nothing */
-        printf("SAMPLES key=vlib_%s_%d%s ms=", argv[3], size, tag);
-        for (int i = 0; i < frames; i++)
-            printf("%s%.3f", i ? "," : "", ms[i]);
-        printf("\nCPU key=vlib_%s_%d%s ms=", argv[3], size, tag);
-        for (int i = 0; i < frames; i++)
-            printf("%s%.3f", i ? "," : "", cpu[i]);
-        printf("\nPREP key=vlib_prep_%s%s ms=", argv[3], tag);
-        for (int i = 0; i < frames; i++)
-            printf("%s%.3f", i ? "," : "", prep[i]);
+    for (int c = 0; parent && c < turns; c++) {   /* slaves render the same frames and print nothing */
+        char key[64];
+        snprintf(key, sizeof key, "%s%s%s", tag, c ? "_t" : "", c ? counts[c] : "");
+        const double *rows[3] = {ms + c * frames, cpu + c * frames, prep + c * frames};
+        const char *what[3] = {"SAMPLES", "CPU", "PREP"};
+        for (int r = 0; r < 3; r++) {
+            if (r < 2)
+                printf("%s key=vlib_%s_%d%s ms=", what[r], argv[3], size, key);
+            else
+                printf("%s key=vlib_prep_%s%s ms=", what[r], argv[3], key);
+            for (int i = 0; i < frames; i++)
+                printf("%s%.3f", i ? "," : "", rows[r][i]);
+            printf("\n");
+        }
+    }
+    if (parent) {
         struct rusage ru;
         getrusage(RUSAGE_SELF, &ru);
-        printf("\nMEM key=vlib_%s_%d%s maxrss_kib=%ld\n", argv[3], size, tag, ru.ru_maxrss);
+        printf("MEM key=vlib_%s_%d%s maxrss_kib=%ld\n", argv[3], size, tag, ru.ru_maxrss);
     }
     free(prep);
     vlEnd();

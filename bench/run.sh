@@ -7,8 +7,9 @@
 #
 # Builds the peers with the kit's build_peers.sh (VolPack, VTK; Debian
 # packages), then ROUNDS rounds, interleaved so machine drift hits all alike:
-#   vlib   DVR 512 with VL_THREADS=2, then 1, then on two processes (next to
-#          each other, as their ratios are targets); MIP 512, DVR and MIP 256
+#   vlib   DVR 512 on 2 threads and on 1 taking turns frame by frame in one
+#          process (their ratio is a target: side by side, frames see the
+#          same machine), then on two processes; MIP 512, DVR and MIP 256
 #   Fig83  bench_fig83 (vlib, VL_THREADS=1) between two runs of
 #          bench_fig83_plain (one thread)
 #   peers  the kit's run_peers.sh rounds: VolPack, VTK, VTK 1 thread
@@ -53,13 +54,10 @@ vlib_run() {   # vlib_run SIZE MODE ROUND: 2 threads
 
 vlib_round() {
   local r=$1
-  # DVR 512 on 2 threads, on 1, and on two processes one after the other:
-  # their ratios are targets, and the machine drifts less between runs
-  # that are next to each other
-  vlib_run 512 dvr "$r"
-  VL_THREADS=1 "$BIN" "$VLB" 512 dvr "$FRAMES" "$WARMUP" "$OUT/vlib_dvr_512_t1.ppm" \
-    | sed 's/key=vlib_dvr_512 /key=vlib_dvr_512_t1 /; s/key=vlib_prep_dvr /key=vlib_prep_dvr_t1 /' \
-    > "$LOGS/vlib_t1_$r.log"
+  # DVR 512 on 2 threads and 1 by turns (keys vlib_dvr_512, vlib_dvr_512_t1),
+  # then on two processes: their ratios are targets
+  VL_BENCH_THREADS=2,1 "$BIN" "$VLB" 512 dvr "$FRAMES" "$WARMUP" "$OUT/vlib_dvr_512.ppm" \
+    > "$LOGS/vlib_dvr_512_$r.log"
   # two processes (one slave over loopback) against one, one thread each
   VL_THREADS=1 VL_BENCH_SLAVES=1 "$BIN" "$VLB" 512 dvr "$FRAMES" "$WARMUP" "$OUT/vlib_dvr_512_mpi2.ppm" \
     > "$LOGS/vlib_mpi2_$r.log"
