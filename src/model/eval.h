@@ -89,8 +89,13 @@ double vlp_lathe_value(const vlp_op *op, const double p[3]);
 double vlp_sweep_value(const vlp_op *op, const double p[3]);
 double vlp_texture_value(const vlp_op *op, const double p[3]);
 
+/* Records up to which vlp_map_value counts the nodes below x rather
+ * than searching: a count has no branch to mispredict. */
+#define VLP_MAP_COUNT 16
+
 /* Transfer function: component j of mapping m at x (mapping.c makes the
- * mappings; inline, as each sample of a mapped field reads one). */
+ * mappings, sorted, no x twice; inline, as each sample of a mapped field
+ * reads one). */
 static inline double vlp_map_value(const vls_mapping *m, int j, double x)
 {
     int n = m->n, k = m->k;
@@ -101,13 +106,19 @@ static inline double vlp_map_value(const vls_mapping *m, int j, double x)
         return v[(size_t)(n - 1) * (size_t)k + (size_t)j];
     if (x < xs[0])
         return m->type == VL_RAMP ? v[j] : 0;
-    int lo = 0, hi = n - 1;   /* xs[lo] <= x < xs[hi] */
-    while (hi - lo > 1) {
-        int mid = lo + (hi - lo) / 2;
-        if (xs[mid] <= x)
-            lo = mid;
-        else
-            hi = mid;
+    int lo = 0;   /* the last record at or below x: xs[lo] <= x < xs[lo + 1] */
+    if (n <= VLP_MAP_COUNT) {
+        for (int i = 1; i < n - 1; i++)
+            lo += xs[i] <= x;
+    } else {
+        int hi = n - 1;
+        while (hi - lo > 1) {
+            int mid = lo + (hi - lo) / 2;
+            if (xs[mid] <= x)
+                lo = mid;
+            else
+                hi = mid;
+        }
     }
     double a = v[(size_t)lo * (size_t)k + (size_t)j];
     if (m->type == VL_LOOKUP)
