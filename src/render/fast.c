@@ -673,7 +673,8 @@ typedef struct fsample {
 
 /* Place sample k: per axis the clamped coordinate x, the cell (NN: the
  * voxel) and the weight of the upper corner.  Each sample is placed once,
- * for the cell test and the reads alike. */
+ * for the cell test and the reads alike; the reads' offset waits for
+ * read_at (most DVR samples placed lie in clear cells and are not read). */
 static inline __attribute__((always_inline)) void place(const vlr_fast *fa, const fray *fr,
                                                         long k, int nn, fsample *fs)
 {
@@ -696,7 +697,6 @@ static inline __attribute__((always_inline)) void place(const vlr_fast *fa, cons
         int c0 = _mm_cvtsi128_si32(cxy), c1 = _mm_cvtsi128_si32(_mm_srli_si128(cxy, 4));
         int c2 = _mm_cvtsi128_si32(cz);
         fs->idx[0] = c0, fs->idx[1] = c1, fs->idx[2] = c2;
-        fs->off = c0 * f->st[0] + c1 * f->st[1] + c2 * f->st[2];
         fs->cell = ((size_t)c2 * (size_t)f->cdim[1] + (size_t)c1) * (size_t)f->cdim[0] + (size_t)c0;
         return;
     }
@@ -716,8 +716,14 @@ static inline __attribute__((always_inline)) void place(const vlr_fast *fa, cons
         fs->t[a] = x - i;
         cell = cell * (size_t)f->cdim[a] + (size_t)c;
     }
-    fs->off = fs->idx[0] * f->st[0] + fs->idx[1] * f->st[1] + fs->idx[2] * f->st[2];
     fs->cell = cell;
+}
+
+/* The element offset of the placed sample's reads. */
+static inline void read_at(const vlr_fast *fa, fsample *fs)
+{
+    const ptrdiff_t *st = fa->pf->st;
+    fs->off = fs->idx[0] * st[0] + fs->idx[1] * st[1] + fs->idx[2] * st[2];
 }
 
 /* Value of the sample placed at fs as stored (before va + vb), for voxels
@@ -1026,21 +1032,16 @@ static inline int cell_clear(const vlp_fast *f, const fsample *fs)
     return f->clear[fs->cell >> 3] >> (fs->cell & 7) & 1;
 }
 
-/* Lanes of an 8-sample scan at k that lie before end. */
-static inline unsigned lanes(long k, long end)
-{
-    return end - k >= 8 ? 0xffu : (1u << (end - k)) - 1;
-}
-
 /* Sample k of the ray for voxels of type T, evaluated exactly and
  * composited; 1 when the ray is then opaque.  The march: block by block,
  * sample by sample through each block that is not transparent, skipping
  * the samples whose cell is clear. */
 #define DVR_MARCH(name, T, recon, nn)                                                   \
-    static inline int name##_one(fdvr *p, const T *d, long k, const fsample *fs)        \
+    static inline int name##_one(fdvr *p, const T *d, long k, fsample *fs)              \
     {                                                                                   \
         const vlr_fast *fa = p->ob->fast;                                               \
         const vlp_fast *f = fa->pf;                                                     \
+        read_at(fa, fs);                                                                \
         double v = f->va + f->vb * recon(fa, d, fs, nn);                                \
         double o = vlr_opacity(opacity_at(f, v));                                       \
         if (o == 0)                                                                     \
@@ -1122,6 +1123,7 @@ typedef struct fmip {
         const vlp_fast *f = fa->pf;                                                     \
         fsample fs;                                                                     \
         place(fa, fr, k, nn, &fs);                                                      \
+        read_at(fa, &fs);                                                               \
         double v = f->va + f->vb * recon(fa, d, &fs, nn);                               \
         if (mono) {                                                                     \
             if (!(v >= m->seen))                                                        \
@@ -1145,6 +1147,7 @@ typedef struct fmip {
         fwalk w;                                                                        \
         int level = 0;   /* the highest level the maximum has reached: lthr rises \
                             with l and the maximum only rises, so it only rises */   \
+        long done = k;   /* the scan has taken the samples before it */                 \
         walk_init(&w, fa, fr, k);                                                       \
         while (k < fr->n) {                                                             \
             size_t bi = w.bi;                                                           \
@@ -1158,12 +1161,17 @@ typedef struct fmip {
             if (walk_leap(&w, fa, fr, &k, leap))                                        \
                 continue;                                                               \
             long end = walk_end(&w, fr, k);                                             \
-            for (; simd && k < end && m->top < bmax; k += 8) {                          \
-                int valid = fr->n - k < 8 ? (int)(fr->n - k) : 8;                       \
-                unsigned u = vlr_scan8_min(&sc, k, valid, (float)(m->seen - fa->delta),  \
+            /* eight samples a scan, from the first not yet taken, across the \
+             * block's end too: a sample of a block the walk would skip \
+             * cannot be the pick, so evaluating it changes nothing, and one \
+             * the next block scans is not scanned twice */                   \
+            for (long s = k > done ? k : done; simd && s < end && m->top < bmax; s = done) { \
+                int valid = fr->n - s < 8 ? (int)(fr->n - s) : 8;                       \
+                unsigned u = vlr_scan8_min(&sc, s, valid, (float)(m->seen - fa->delta),  \
                                            (float)fa->delta);                           \
-                for (u &= lanes(k, end); u; u &= u - 1)                                 \
-                    name##_one(fa, fr, d, k + __builtin_ctz(u), 1, m);                  \
+                for (; u; u &= u - 1)                                                   \
+                    name##_one(fa, fr, d, s + __builtin_ctz(u), 1, m);                  \
+                done = s + valid;                                                       \
             }                                                                           \
             for (; !simd && k < end && m->top < bmax; k++)                              \
                 name##_one(fa, fr, d, k, 0, m);                                         \
