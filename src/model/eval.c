@@ -12,6 +12,9 @@
  */
 #include <math.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "api/api.h"
 #include "model/eval.h"
@@ -89,6 +92,22 @@ static void sample_init(vlp_sample *s, const vls_object *o)
     s->kid_valid = 0;
 }
 
+/* d = (a, b, c), the first two as one 16-byte store where there is SSE2.
+ * Points are then read as vectors (exec_function's copy of p is one
+ * 16-byte load and one 8-byte load): a load that spans two smaller
+ * stores waits for them to reach the cache instead of taking their data
+ * (no store forwarding), and in Figure 8.3 that wait was 16% of the
+ * render's time (perf). */
+static inline void store3(double d[3], double a, double b, double c)
+{
+#ifdef __SSE2__
+    _mm_storeu_pd(d, _mm_set_pd(b, a));
+#else
+    d[0] = a, d[1] = b;
+#endif
+    d[2] = c;
+}
+
 /* Place s at world point x: q and p (p = q for a raw sample); 0 for an
  * empty sample.  Without free-form deformations and spatial transfer
  * functions the chain is p = q and its boundary test is the region test
@@ -103,10 +122,12 @@ static inline __attribute__((always_inline)) int locate(vlp_sample *s, const vls
      * 2442M instructions against 2225M) */
     const double(*m)[4] = o->inv.m;
     const double x0 = x[0], x1 = x[1], x2 = x[2];
-    s->x[0] = x0, s->x[1] = x1, s->x[2] = x2;
-    s->p[0] = s->q[0] = m[0][0] * x0 + m[0][1] * x1 + m[0][2] * x2 + m[0][3];
-    s->p[1] = s->q[1] = m[1][0] * x0 + m[1][1] * x1 + m[1][2] * x2 + m[1][3];
-    s->p[2] = s->q[2] = m[2][0] * x0 + m[2][1] * x1 + m[2][2] * x2 + m[2][3];
+    const double q0 = m[0][0] * x0 + m[0][1] * x1 + m[0][2] * x2 + m[0][3];
+    const double q1 = m[1][0] * x0 + m[1][1] * x1 + m[1][2] * x2 + m[1][3];
+    const double q2 = m[2][0] * x0 + m[2][1] * x1 + m[2][2] * x2 + m[2][3];
+    store3(s->x, x0, x1, x2);
+    store3(s->q, q0, q1, q2);
+    store3(s->p, q0, q1, q2);
     if (raw || (within(s->q, o->elo, o->ehi) &&
                 ((!o->n_ffd && !o->n_stf) || deform(o, s->q, s->p, s))))
         return 1;
