@@ -154,6 +154,10 @@ target_include_directories(vlib_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(vlib_objects PRIVATE _POSIX_C_SOURCE=200809L)
+# the fast path's AVX2 shading gives the scalar loops' bits only if neither
+# fuses a multiply and an add (-march with FMA would let the compiler)
+set_source_files_properties(src/render/fast.c src/render/fast_simd.c PROPERTIES
+  COMPILE_OPTIONS -ffp-contract=off)
 if(VLIB_HAVE_STB)
   target_compile_definitions(vlib_objects PRIVATE VLIB_HAVE_STB=1)
   target_include_directories(vlib_objects PRIVATE ${STB_INCLUDE_DIRS})
@@ -185,8 +189,9 @@ foreach(t vlib_static vlib_shared)
   target_link_libraries(${t} PRIVATE ${VLIB_LINK})
 endforeach()
 target_link_libraries(vlib_static INTERFACE ${VLIB_LINK})
-# every symbol the library uses must be defined in it
-target_link_options(vlib_shared PRIVATE -Wl,--no-undefined)
+# every symbol the library uses must be defined in it; never unloaded, as
+# the threads of its pool (util/threads.c) outlive a render
+target_link_options(vlib_shared PRIVATE -Wl,--no-undefined -Wl,-z,nodelete)
 set_target_properties(vlib_shared PROPERTIES VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR})
 # internal tests link the static library and reach the module headers

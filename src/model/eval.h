@@ -89,8 +89,8 @@ double vlp_lathe_value(const vlp_op *op, const double p[3]);
 double vlp_sweep_value(const vlp_op *op, const double p[3]);
 double vlp_texture_value(const vlp_op *op, const double p[3]);
 
-/* Records up to which vlp_map_value counts the nodes below x rather
- * than searching: a count has no branch to mispredict. */
+/* Records up to which vlp_map_value counts the records at or below x
+ * rather than searching: the count's compares do not wait on each other. */
 #define VLP_MAP_COUNT 16
 
 /* Transfer function: component j of mapping m at x (mapping.c makes the

@@ -16,8 +16,9 @@
  * The user's records come in any order and are sorted here; each x must
  * be finite and differ from every other (0 and -0 are the same input).
  * A NaN input lies in no range and gives 0 for both types.  Knots are
- * found by binary search (256-entry tables are common); nothing is
- * allocated per call.  The evaluation itself is vlp_map_value (eval.h),
+ * found by counting the records at or below x in a short mapping (up to
+ * VLP_MAP_COUNT), else by binary search (256-entry tables are common);
+ * nothing is allocated per call.  The evaluation itself is vlp_map_value (eval.h),
  * inline so that the renderer's fast path runs the same arithmetic.
  */
 #include <math.h>

@@ -45,9 +45,8 @@
  *      greatest value so far, nor below another of the eight, by more
  *      than the float error; an earlier one, where the opacity has flat
  *      pieces) are evaluated in double.
- * VL_NOFAST=simd leaves the scan, the SSE2 placing and the shading in
- * fours out, VL_NOFAST=map
- * the view map (tests compare them).
+ * VL_NOFAST=simd leaves out the scan, the SSE2 placing and the shading in
+ * fours, VL_NOFAST=map the view map (tests compare them).
  * (Tried and dropped, as they did not pay here: the same scan for DVR
  * (the cell bits serve better); the gradient from six float
  * interpolations at once; macro cells of 4 (a longer walk); a byte per
@@ -100,17 +99,22 @@ static int is_const(const vlp_fast *f, int i, double *c)
     return n->kind == VLP_FN_CONST;
 }
 
+/* Whether f's volume is small enough for the AVX2 code: float positions
+ * exact enough for the scan's delta, voxel offsets in int. */
+static int simd_dims(const vlp_fast *f)
+{
+    return f->dim[0] <= VLR_SIMD_DIM && f->dim[1] <= VLR_SIMD_DIM && f->dim[2] <= VLR_SIMD_DIM;
+}
+
 /* The scan's object part, and whether it serves the object's MIP. */
 static void scan_setup(vlr_fast *fa)
 {
     const vlp_fast *pf = fa->pf;
     vlr_scan *sc = &fa->scan;
     fa->simd_mip = 0;
-    if (!fa->simd || !vlr_simd_ok() || pf->nn)
+    if (!fa->simd || !vlr_simd_ok() || pf->nn || !simd_dims(pf))
         return;
     for (int a = 0; a < 3; a++) {
-        if (pf->dim[a] > VLR_SIMD_DIM)
-            return;
         sc->hi[a] = (float)fa->hi[a];
         sc->cmax[a] = fa->cmax[a];
         sc->st[a] = (int)pf->st[a];
@@ -146,12 +150,9 @@ static void shade4_setup(const vlr_ctx *c, const vlr_obj *ob, vlr_fast *fa)
     const vlp_fast *pf = fa->pf;
     double ne = fa->f[7] > 0 ? fa->f[7] : 0;   /* as colour_lean takes it */
     fa->shade4 = 0;
-    if (!fa->lean || !fa->simd || !vlr_simd_ok() || !pf->u8 || pf->nn || !(ne <= 64) ||
-        ne != (int)ne)
+    if (!VLR_SHADE4 || !fa->lean || !fa->simd || !vlr_simd_ok() || !pf->u8 || pf->nn ||
+        !(ne <= 64) || ne != (int)ne || !simd_dims(pf))
         return;
-    for (int a = 0; a < 3; a++)
-        if (pf->dim[a] > VLR_SIMD_DIM)
-            return;   /* offsets in int */
     vlr_lean *ln = &fa->lean4;
     *ln = (vlr_lean){.u8 = pf->u8, .sy = (int)pf->st[1], .sz = (int)pf->st[2], .kd = fa->f[5],
                      .ks = fa->f[6], .c = {fa->f[1], fa->f[2], fa->f[3]}, .ne = (int)ne,
@@ -978,7 +979,7 @@ static inline void add_colour(fdvr *p, float kk, const float col[3])
 /* Shade the batch's samples and add their colours, in their order. */
 static void flush(fdvr *p)
 {
-#if VLR_SIMD
+#if VLR_SHADE4
     float col[4][3];
     if (!p->b.n)
         return;

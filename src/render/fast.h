@@ -24,6 +24,14 @@
 #define VLR_SIMD 0
 #endif
 
+/* The four-sample shading (vlr_shade4) matches the scalar doubles where
+ * they are SSE2's: x86-64. */
+#if VLR_SIMD && defined(__x86_64__)
+#define VLR_SHADE4 1
+#else
+#define VLR_SHADE4 0
+#endif
+
 #define VLR_SIMD_DIM 1024
 
 /* One ray's samples: x(k) = xs + k xd in voxel coordinates, k < n. */

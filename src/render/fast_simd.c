@@ -11,10 +11,12 @@
  * when vlr_simd_ok() says the processor has it.
  *
  * vlr_shade4 is fast.c's colour_lean for four samples, in double, each
- * lane doing the scalar code's operations in its order: compiled for AVX2
- * without FMA, so that no multiply and add are fused, the lanes' results
- * are the scalar results bit for bit (tests/perf compares the images with
- * VL_NOFAST=simd).  Its twelve gathers read, for each sample, the 32
+ * lane doing the scalar code's operations in its order.  Both files are
+ * compiled with -ffp-contract=off (CMakeLists.txt), so that no multiply
+ * and add are fused on either side, and on x86-64, whose doubles are SSE2
+ * (not x87's wider registers): the lanes' results are then the scalar
+ * results bit for bit (tests/perf compares the images, bytes and floats,
+ * with VL_NOFAST=simd).  Its twelve gathers read, for each sample, the 32
  * voxels of the gradient as rows of four bytes starting a voxel before
  * the cell along x.
  */
@@ -137,13 +139,9 @@ __attribute__((target("avx2,fma"))) unsigned vlr_scan8_min(const vlr_scan *sc, l
 
 /* ---- the lean shading of four samples ---------------------------------------- */
 
-#define SHADE4 __attribute__((target("avx2")))
+#if VLR_SHADE4
 
-/* Byte b (0 .. 3) of each lane's dword, as doubles. */
-SHADE4 static inline __m256d byte_pd(__m128i g, int b)
-{
-    return _mm256_cvtepi32_pd(_mm_and_si128(_mm_srli_epi32(g, 8 * b), _mm_set1_epi32(0xff)));
-}
+#define SHADE4 __attribute__((target("avx2")))
 
 /* (double)(byte a - byte c) of each lane: fast.c's DIFF_U8. */
 SHADE4 static inline __m256d diff_pd(__m128i ga, int a, __m128i gc, int c)
@@ -215,7 +213,7 @@ SHADE4 static void gradient4(const vlr_lean *ln, __m128i off, const __m256d t[3]
     grad[2] = blend_rows(uy, ty, ux, tx, r[0], r[1], r[2], r[3]);
 }
 
-/* max(x, 0)^e for a whole e: vlr_power's repeated squaring. */
+/* x^e for a whole e: vlr_power's repeated squaring. */
 SHADE4 static inline __m256d power_pd(__m256d x, int e)
 {
     __m256d r = _mm256_set1_pd(1), b = x;
@@ -292,6 +290,8 @@ SHADE4 void vlr_shade4(const vlr_lean *ln, const double amb[3], const double *H,
         for (int i = 0; i < 3; i++)
             col[j][i] = out[i][j];
 }
+
+#endif
 
 #else
 

@@ -7,17 +7,20 @@
  *
  * The workers besides the caller come from a pool: threads started when a
  * loop first asks for them and kept, each asleep until the next loop.  A
- * render runs two loops a frame (the view map, the tiles); starting and
- * joining threads for each cost about 0.1 ms of the frame's serial part
- * (pthread_create 30-50 us on the caller, 50-65 us before the thread runs,
- * 30 us to join), where waking a waiting thread costs a futex call.
+ * render runs two loops a frame (the view map, the tiles); an empty
+ * two-thread loop cost 50 us when it started and joined its thread, and
+ * costs 20 us from the pool (waking a waiting thread).
  *
  * One loop uses the pool at a time.  A loop that finds it in use (a loop
  * inside a worker, or another application thread's loop) runs on its
- * calling thread alone, which computes the same.  The pool's threads stay
- * until the process exits; a child of fork() starts with an empty pool.
+ * calling thread alone, which computes the same.  The pool's threads
+ * block every signal (an application's signals go to its own threads)
+ * and stay until the process exits: libvlib.so is never unloaded
+ * (-z nodelete).  A child of fork() starts with an empty pool; forking
+ * inside a field function or any callback of a render is not supported.
  */
 #include <pthread.h>
+#include <signal.h>
 #include <stdatomic.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -112,6 +115,9 @@ static void pool_grow(int n)
     if (pool.size >= n || pthread_attr_init(&at) != 0)
         return;
     pthread_attr_setdetachstate(&at, PTHREAD_CREATE_DETACHED);
+    sigset_t all, old;   /* a thread starts with its creator's mask: none may reach it */
+    sigfillset(&all);
+    pthread_sigmask(SIG_SETMASK, &all, &old);
     while (pool.size < n) {
         slot *s = &pool.s[pool.size + 1];
         pthread_t t;
@@ -124,6 +130,7 @@ static void pool_grow(int n)
         }
         pool.size++;
     }
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
     pthread_attr_destroy(&at);
 }
 

@@ -90,7 +90,9 @@ int vl_thread_count(void);
 /* Run fn(ctx, item) for item 0..n-1 on up to `threads` threads, the
  * calling thread among them (threads.c's pool gives the others); items are
  * handed out in order through an atomic counter.  Fewer threads, down to
- * the caller alone, when no more can be had. */
+ * the caller alone, when no more can be had: a loop inside an item, or
+ * while another thread's loop runs, runs on its caller alone.  So an item
+ * must never wait for another. */
 void vl_parallel_for(int n, int threads, void (*fn)(void *ctx, int item), void *ctx);
 
 static inline double vl_clamp(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
