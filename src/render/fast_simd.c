@@ -234,15 +234,15 @@ SHADE4 static inline __m128 clamp01_ps(__m256d v)
 SHADE4 void vlr_shade4(const vlr_lean *ln, const double amb[3], const double *H, const vlr_batch *b,
                        float col[4][3])
 {
-    int k[4], o4[4];
-    for (int j = 0; j < 4; j++) {
+    int k[4];
+    for (int j = 0; j < 4; j++)
         k[j] = j < b->n ? j : 0;   /* lanes past n repeat the first sample */
-        o4[j] = b->off[k[j]];
-    }
     __m256d tv[3], g[3], N[3], o[3];
     for (int a = 0; a < 3; a++)
         tv[a] = _mm256_setr_pd(b->t[k[0]][a], b->t[k[1]][a], b->t[k[2]][a], b->t[k[3]][a]);
-    gradient4(ln, _mm_loadu_si128((const __m128i *)(const void *)o4), tv, g);
+    /* the offsets set as lanes, not stored and loaded as one vector: that
+     * load would wait for the four stores (no store forwarding) */
+    gradient4(ln, _mm_setr_epi32(b->off[k[0]], b->off[k[1]], b->off[k[2]], b->off[k[3]]), tv, g);
     for (int i = 0; i < 3; i++) {
         N[i] = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(ln->nm[i][0]), g[0]),
                                            _mm256_mul_pd(_mm256_set1_pd(ln->nm[i][1]), g[1])),
