@@ -303,14 +303,22 @@ static inline void exec_function(vlp_sample *s, const vlp_op *op)
      * it, so moving p moves them (chapter 8.6.7) and nothing else */
     vlvector p = {s->p[0], s->p[1], s->p[2]};
     int allowed = s->allowed;
-    vld_filter filter = s->filter;
     const double *fnp = s->fnp;
+    /* The filter is read only inside a field function (fields.c's
+     * current_filter), and each sets its own: only a function a function
+     * runs (fnp set) must give its caller's back.  Not saving it at the
+     * top also spares a load that waited on sample_init's stores of it
+     * (no store forwarding: 6% of Figure 8.3's time, perf). */
+    vld_filter filter;
+    if (fnp)
+        filter = s->filter;
     s->allowed = op->fields;
     s->filter = op->filter;
     s->fnp = p;
     VLP_CALLBACK(VLA_FIELDFN, s, op->fn(p, op->misc));
     s->allowed = allowed;
-    s->filter = filter;
+    if (fnp)
+        s->filter = filter;
     s->fnp = fnp;
 }
 
