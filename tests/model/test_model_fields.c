@@ -283,6 +283,61 @@ static void test_dataset_filters(void **state)
     free(d3.v);
 }
 
+/* A field function running a field function: the inner one's
+ * vlInterpolationType is its own, and the outer one's filter is back
+ * when it returns (eval.c gives it back only there). */
+static void inner_nn(vlvector p, void *misc)
+{
+    (void)p, (void)misc;
+    vlInterpolationType(VL_NN, 0, 0);
+    vlDataset(VL_KD, 1, VL_FALSE);
+}
+
+static void outer_linear(vlvector p, void *misc)
+{
+    (void)p, (void)misc;
+    vlInterpolationType(VL_LINEAR, 0, 0);
+    vlFunction(VL_KD, inner_nn, NULL);
+    vlDataset(VL_KS, 2, VL_FALSE);
+}
+
+static void test_nested_function_filters(void **state)
+{
+    (void)state;
+    vol d1 = make_random(4, 3, 2, 3u, 10), d2 = make_ramp(5, 4, 3);
+    const char *f1 = vlt_path("n1.vlb"), *f2 = vlt_path("n2.vlb"), *grid = vlt_path("nested.vlb");
+    save(&d1, f1);
+    save(&d2, f2);
+    mu_begin();
+    vlLoad(1, (char *)f1);
+    vlLoad(2, (char *)f2);
+    assert_vlerror(ERR_OK);
+    mu_vox_unit(VL_KD | VL_KS | VL_KA, 8, grid);
+    vlObject();
+    vlInterpolationType(VL_NN, 0, 0);
+    vlFunction(VL_KD | VL_KS, outer_linear, NULL);
+    vlDataset(VL_KA, 2, VL_FALSE);   /* after the functions: the object's filter, NN */
+    vlEnd();
+    mu_finish();
+    mu_vlb r;
+    mu_vlb_read(grid, &r);
+    for (int k = 0; k < 8; k++)
+        for (int j = 0; j < 8; j++)
+            for (int i = 0; i < 8; i++) {
+                double u[3] = {mu_coord(0, 1, 8, i), mu_coord(0, 1, 8, j), mu_coord(0, 1, 8, k)};
+                double nn1 = vox(&d1, nearest(u[0], 4), nearest(u[1], 3), nearest(u[2], 2));
+                double nn2 = vox(&d2, nearest(u[0], 5), nearest(u[1], 4), nearest(u[2], 3));
+                double lin = ramp(vcoord(u[0], 5), vcoord(u[1], 4), vcoord(u[2], 3));
+                /* the channels in field order: KA KD KS */
+                MU_NEAR(mu_at(&r, i, j, k, 0), nn2, 0, "object NN (%g %g %g)", u[0], u[1], u[2]);
+                MU_NEAR(mu_at(&r, i, j, k, 1), nn1, 0, "inner NN (%g %g %g)", u[0], u[1], u[2]);
+                MU_NEAR(mu_at(&r, i, j, k, 2), lin, TOL, "outer linear (%g %g %g)", u[0], u[1], u[2]);
+            }
+    mu_vlb_free(&r);
+    free(d1.v);
+    free(d2.v);
+}
+
 static void test_dataset_normalise(void **state)
 {
     (void)state;
@@ -495,6 +550,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_teardown(test_set, mu_reset),
         cmocka_unit_test_teardown(test_dataset_filters, mu_reset),
+        cmocka_unit_test_teardown(test_nested_function_filters, mu_reset),
         cmocka_unit_test_teardown(test_dataset_normalise, mu_reset),
         cmocka_unit_test_teardown(test_outside_domain, mu_reset),
         cmocka_unit_test_teardown(test_mapping, mu_reset),
