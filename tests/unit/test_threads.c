@@ -1,14 +1,17 @@
 /*
  * test_threads.c - vl_parallel_for (util/threads.c) and its pool of kept
- * threads: every item runs once for any thread count, loops follow one
+ * threads: every item runs once for any thread count, a loop's helper is
+ * the same thread from loop to loop, loops follow one
  * another without a lost wake-up, a loop inside an item runs (on its
  * caller) instead of waiting for the pool it is in, and a child of fork()
  * gets threads of its own.  Also built with ThreadSanitizer (make
  * check-tsan), which leaves the fork out.
  */
+#include <pthread.h>
 #include <signal.h>
 #include <stdatomic.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "testutil.h"
@@ -18,7 +21,6 @@
 
 typedef struct counts {
     atomic_int ran[ITEMS];
-    int n;
 } counts;
 
 static void count_item(void *ctx, int item)
@@ -49,6 +51,38 @@ static void test_every_item_once(void **state)
         assert_true(once_each(0, threads));
     }
     assert_true(once_each(ITEMS, 300));   /* past the pool's limit */
+}
+
+#define SLOW 20
+
+/* The thread that ran each of SLOW items, each taking 5 ms: long enough
+ * for a woken thread to take some. */
+static void who_item(void *ctx, int item)
+{
+    pthread_t *who = ctx;
+    who[item] = pthread_self();
+    nanosleep(&(struct timespec){0, 5000000}, NULL);
+}
+
+/* Threads of two loops: the items of each ran on the caller and on one
+ * other thread, the same other thread both times (the pool keeps it). */
+static void test_threads_are_kept(void **state)
+{
+    (void)state;
+    pthread_t me = pthread_self(), other[2] = {me, me};
+    for (int loop = 0; loop < 2; loop++) {
+        pthread_t who[SLOW];
+        vl_parallel_for(SLOW, 2, who_item, who);
+        for (int i = 0; i < SLOW; i++) {
+            if (pthread_equal(who[i], me))
+                continue;
+            if (pthread_equal(other[loop], me))
+                other[loop] = who[i];
+            assert_true(pthread_equal(who[i], other[loop]));   /* two threads, no more */
+        }
+        assert_false(pthread_equal(other[loop], me));
+    }
+    assert_true(pthread_equal(other[0], other[1]));
 }
 
 static void test_loops_back_to_back(void **state)
@@ -110,6 +144,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_item_once),
+        cmocka_unit_test(test_threads_are_kept),
         cmocka_unit_test(test_loops_back_to_back),
         cmocka_unit_test(test_loop_inside_a_loop),
         cmocka_unit_test(test_fork_child_has_threads),
