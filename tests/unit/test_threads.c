@@ -53,7 +53,7 @@ static void test_every_item_once(void **state)
     assert_true(once_each(ITEMS, 300));   /* past the pool's limit */
 }
 
-#define SLOW 20
+#define SLOW 40
 
 /* The thread that ran each of SLOW items, each taking 5 ms: long enough
  * for a woken thread to take some. */
