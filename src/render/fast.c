@@ -276,7 +276,16 @@ static void fill(const vlr_vmap *vm, float *ml, float *mh, const double r[4], do
     float l = (float)lo, h = (float)hi;
     for (int v = v0; v <= v1; v++) {
         float *cl = ml + (size_t)v * (size_t)vm->gu, *ch = mh + (size_t)v * (size_t)vm->gu;
-        for (int u = u0; u <= u1; u++) {
+        int u = u0;
+#ifdef __SSE2__
+        /* four cells at once: minps(l, c) is l < c ? l : c, maxps(h, c) h > c ? h : c */
+        __m128 l4 = _mm_set1_ps(l), h4 = _mm_set1_ps(h);
+        for (; u + 3 <= u1; u += 4) {
+            _mm_storeu_ps(cl + u, _mm_min_ps(l4, _mm_loadu_ps(cl + u)));
+            _mm_storeu_ps(ch + u, _mm_max_ps(h4, _mm_loadu_ps(ch + u)));
+        }
+#endif
+        for (; u <= u1; u++) {
             cl[u] = l < cl[u] ? l : cl[u];
             ch[u] = h > ch[u] ? h : ch[u];
         }
