@@ -144,22 +144,13 @@ static void scan_setup(vlr_fast *fa)
 }
 
 /* Whether a lean object's DVR samples may be shaded four at once
- * (vlr_shade4: uint8 trilinear data, a whole exponent) and what that reads. */
-static void shade4_setup(const vlr_ctx *c, const vlr_obj *ob, vlr_fast *fa)
+ * (vlr_shade4: uint8 trilinear data, a whole exponent). */
+static int shade4_ok(const vlr_fast *fa)
 {
     const vlp_fast *pf = fa->pf;
     double ne = fa->f[7] > 0 ? fa->f[7] : 0;   /* as colour_lean takes it */
-    fa->shade4 = 0;
-    if (!VLR_SHADE4 || !fa->lean || !fa->simd || !vlr_simd_ok() || !pf->u8 || pf->nn ||
-        !(ne <= 64) || ne != (int)ne || !simd_dims(pf))
-        return;
-    vlr_lean *ln = &fa->lean4;
-    *ln = (vlr_lean){.u8 = pf->u8, .sy = (int)pf->st[1], .sz = (int)pf->st[2], .kd = fa->f[5],
-                     .ks = fa->f[6], .c = {fa->f[1], fa->f[2], fa->f[3]}, .ne = (int)ne,
-                     .flip = (ob->toggles & VL_FLIPNORMALS) != 0, .n_lights = c->n_lights,
-                     .lights = c->lights};
-    memcpy(ln->nm, fa->nm, sizeof ln->nm);
-    fa->shade4 = 1;
+    return VLR_SHADE4 && fa->lean && fa->simd && vlr_simd_ok() && pf->u8 && !pf->nn &&
+           ne <= 64 && ne == (int)ne && simd_dims(pf);
 }
 
 void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
@@ -202,7 +193,7 @@ void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
     for (int l = 0; l < c->n_lights; l++)
         fa->lean &= c->s->lights[l].directional;
     scan_setup(fa);
-    shade4_setup(c, ob, fa);
+    fa->shade4 = shade4_ok(fa);
     ob->fast = fa;
 }
 
@@ -992,7 +983,7 @@ static void flush(fdvr *p)
     float col[4][3];
     if (!p->b.n)
         return;
-    vlr_shade4(&p->ob->fast->lean4, p->sh.amb, &p->sh.H[0][0], &p->b, col);
+    vlr_shade4(p->c, p->ob, p->sh.amb, &p->sh.H[0][0], &p->b, col);
     for (int j = 0; j < p->b.n; j++)
         add_colour(p, p->b.kk[j], col[j]);
     p->b.n = 0;

@@ -74,19 +74,6 @@ typedef struct vlr_vmap {
                                      both are not empty (a summed-area table) */
 } vlr_vmap;
 
-/* What the AVX2 shading of a lean object's samples reads (vlr_shade4):
- * uint8 voxels, constant fields, directional lights. */
-typedef struct vlr_lean {
-    const uint8_t *u8;
-    int sy, sz;                   /* voxel strides along y and z (along x: 1) */
-    double nm[3][3];              /* vlr_fast's */
-    double kd, ks, c[3];          /* fields KD, KS and R G B */
-    int ne;                       /* field N (0 when <= 0): whole, 0 .. 64 */
-    int flip;                     /* VL_FLIPNORMALS */
-    int n_lights;
-    const vlr_light *lights;
-} vlr_lean;
-
 /* An object's fast path: its program's fast form, and what the view adds
  * to it (vlr_fast_setup, vlr_fast_view). */
 typedef struct vlr_fast {
@@ -108,7 +95,6 @@ typedef struct vlr_fast {
     double vstart;                /* MIP: below this value the opacity is <= 0 */
     vlr_scan scan;                /* the scan's object part (the ray part per ray) */
     int shade4;                   /* DVR samples are shaded four at once: vlr_shade4 */
-    vlr_lean lean4;
     vlr_vmap *vmap;               /* NULL: no orthographic view, or no memory for it */
 } vlr_fast;
 
@@ -129,11 +115,12 @@ typedef struct vlr_batch {
     float kk[4];                  /* each sample's weight in the ray's colour */
 } vlr_batch;
 
-/* The colours of b's samples of a lean object: fast.c's colour_lean with
+/* The colours of b's samples of object ob (its fast path's shade4 set: a
+ * lean object on uint8 data, a whole exponent): fast.c's colour_lean with
  * the same operations in the same order lane by lane, so the same bits.
  * amb: the ray's ambient term; H: each light's half vector (3 doubles). */
-void vlr_shade4(const vlr_lean *ln, const double amb[3], const double *H, const vlr_batch *b,
-                float col[4][3]);
+void vlr_shade4(const vlr_ctx *c, const vlr_obj *ob, const double amb[3], const double *H,
+                const vlr_batch *b, float col[4][3]);
 
 /* Whether this processor runs the scan and the shading (AVX2 and FMA). */
 int vlr_simd_ok(void);

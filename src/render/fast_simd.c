@@ -167,27 +167,34 @@ SHADE4 static inline __m256d blend_rows(__m256d a, __m256d d, __m256d b, __m256d
     return _mm256_add_pd(_mm256_mul_pd(a, lo), _mm256_mul_pd(d, hi));
 }
 
+/* a0 b0 + a1 b1 + a2 b2 in vl_v3_dot's order, lane by lane */
+SHADE4 static inline __m256d dot_vv(const __m256d a[3], const __m256d b[3])
+{
+    __m256d s = _mm256_add_pd(_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1]));
+    return _mm256_add_pd(s, _mm256_mul_pd(a[2], b[2]));
+}
+
+/* The same with one vector b for every lane. */
 SHADE4 static inline __m256d dot_pd(const __m256d a[3], const double b[3])
 {
-    __m256d s = _mm256_add_pd(_mm256_mul_pd(a[0], _mm256_set1_pd(b[0])),
-                              _mm256_mul_pd(a[1], _mm256_set1_pd(b[1])));
-    return _mm256_add_pd(s, _mm256_mul_pd(a[2], _mm256_set1_pd(b[2])));
+    const __m256d bb[3] = {_mm256_set1_pd(b[0]), _mm256_set1_pd(b[1]), _mm256_set1_pd(b[2])};
+    return dot_vv(a, bb);
 }
 
 /* The gradient of four inner samples: fast.c's GRADIENT.  g[j][z] holds,
  * per lane, voxels x = -1 .. 2 of row y = j - 1, z (0, 1) of the cell;
  * zl, zh those of rows z = -1 and z = 2 at y = 0, 1. */
-SHADE4 static void gradient4(const vlr_lean *ln, __m128i off, const __m256d t[3], __m256d grad[3])
+SHADE4 static void gradient4(const vlp_fast *f, __m128i off, const __m256d t[3], __m256d grad[3])
 {
-    const int *b = (const int *)(const void *)(ln->u8 - 1);
+    const int *b = (const int *)(const void *)(f->u8 - 1);
+    int sy = (int)f->st[1], sz = (int)f->st[2];   /* along x: 1 */
     __m128i g[4][2], zl[2], zh[2];
     for (int j = 0; j < 4; j++)
         for (int z = 0; z < 2; z++)
-            g[j][z] = _mm_i32gather_epi32(
-                b, _mm_add_epi32(off, _mm_set1_epi32((j - 1) * ln->sy + z * ln->sz)), 1);
+            g[j][z] = _mm_i32gather_epi32(b, _mm_add_epi32(off, _mm_set1_epi32((j - 1) * sy + z * sz)), 1);
     for (int y = 0; y < 2; y++) {
-        zl[y] = _mm_i32gather_epi32(b, _mm_add_epi32(off, _mm_set1_epi32(y * ln->sy - ln->sz)), 1);
-        zh[y] = _mm_i32gather_epi32(b, _mm_add_epi32(off, _mm_set1_epi32(y * ln->sy + 2 * ln->sz)), 1);
+        zl[y] = _mm_i32gather_epi32(b, _mm_add_epi32(off, _mm_set1_epi32(y * sy - sz)), 1);
+        zh[y] = _mm_i32gather_epi32(b, _mm_add_epi32(off, _mm_set1_epi32(y * sy + 2 * sz)), 1);
     }
     __m256d one = _mm256_set1_pd(1);
     __m256d tx = t[0], ty = t[1], tz = t[2];
@@ -231,9 +238,13 @@ SHADE4 static inline __m128 clamp01_ps(__m256d v)
     return _mm256_cvtpd_ps(_mm256_and_pd(c, _mm256_cmp_pd(v, _mm256_setzero_pd(), _CMP_GT_OQ)));
 }
 
-SHADE4 void vlr_shade4(const vlr_lean *ln, const double amb[3], const double *H, const vlr_batch *b,
-                       float col[4][3])
+SHADE4 void vlr_shade4(const vlr_ctx *c, const vlr_obj *ob, const double amb[3], const double *H,
+                       const vlr_batch *b, float col[4][3])
 {
+    const vlr_fast *fa = ob->fast;
+    const double *fv = fa->f;
+    double kd = fv[5], ks = fv[6];
+    int ne = fv[7] > 0 ? (int)fv[7] : 0, flip = (ob->toggles & VL_FLIPNORMALS) != 0;
     int k[4];
     for (int j = 0; j < 4; j++)
         k[j] = j < b->n ? j : 0;   /* lanes past n repeat the first sample */
@@ -242,15 +253,12 @@ SHADE4 void vlr_shade4(const vlr_lean *ln, const double amb[3], const double *H,
         tv[a] = _mm256_setr_pd(b->t[k[0]][a], b->t[k[1]][a], b->t[k[2]][a], b->t[k[3]][a]);
     /* the offsets set as lanes, not stored and loaded as one vector: that
      * load would wait for the four stores (no store forwarding) */
-    gradient4(ln, _mm_setr_epi32(b->off[k[0]], b->off[k[1]], b->off[k[2]], b->off[k[3]]), tv, g);
+    gradient4(fa->pf, _mm_setr_epi32(b->off[k[0]], b->off[k[1]], b->off[k[2]], b->off[k[3]]), tv, g);
     for (int i = 0; i < 3; i++) {
-        N[i] = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(ln->nm[i][0]), g[0]),
-                                           _mm256_mul_pd(_mm256_set1_pd(ln->nm[i][1]), g[1])),
-                             _mm256_mul_pd(_mm256_set1_pd(ln->nm[i][2]), g[2]));
+        N[i] = dot_pd(g, fa->nm[i]);   /* normal_at's nm g (a product's order changes no bit) */
         o[i] = _mm256_set1_pd(amb[i]);
     }
-    __m256d len = _mm256_sqrt_pd(_mm256_add_pd(
-        _mm256_add_pd(_mm256_mul_pd(N[0], N[0]), _mm256_mul_pd(N[1], N[1])), _mm256_mul_pd(N[2], N[2])));
+    __m256d len = _mm256_sqrt_pd(dot_vv(N, N));
     /* len > 0 and finite (len is >= 0 or NaN) */
     __m256d lit = _mm256_and_pd(_mm256_cmp_pd(len, _mm256_setzero_pd(), _CMP_GT_OQ),
                                 _mm256_cmp_pd(len, _mm256_set1_pd(INFINITY), _CMP_LT_OQ));
@@ -258,27 +266,27 @@ SHADE4 void vlr_shade4(const vlr_lean *ln, const double amb[3], const double *H,
         __m256d s = _mm256_div_pd(_mm256_set1_pd(1), len), zero = _mm256_setzero_pd();
         for (int i = 0; i < 3; i++)
             N[i] = _mm256_mul_pd(N[i], s);
-        for (int l = 0; l < ln->n_lights; l++) {
-            const vlr_light *lt = &ln->lights[l];
+        for (int l = 0; l < c->n_lights; l++) {
+            const vlr_light *lt = &c->lights[l];
             __m256d nl = dot_pd(N, lt->l), nh = dot_pd(N, H + 3 * l);
-            if (ln->flip) {
+            if (flip) {
                 __m256d f = _mm256_blendv_pd(_mm256_set1_pd(1), _mm256_set1_pd(-1),
                                              _mm256_cmp_pd(nl, zero, _CMP_LT_OQ));
                 nl = _mm256_mul_pd(nl, f);
                 nh = _mm256_mul_pd(f, nh);
             }
-            __m256d diff = _mm256_and_pd(_mm256_mul_pd(_mm256_set1_pd(ln->kd), nl),
+            __m256d diff = _mm256_and_pd(_mm256_mul_pd(_mm256_set1_pd(kd), nl),
                                          _mm256_cmp_pd(nl, zero, _CMP_GT_OQ));
             __m256d spec = zero;
-            if (ln->ks != 0)
-                spec = _mm256_mul_pd(_mm256_set1_pd(ln->ks),
-                                     power_pd(_mm256_and_pd(nh, _mm256_cmp_pd(nh, zero, _CMP_GT_OQ)), ln->ne));
+            if (ks != 0)
+                spec = _mm256_mul_pd(_mm256_set1_pd(ks),
+                                     power_pd(_mm256_and_pd(nh, _mm256_cmp_pd(nh, zero, _CMP_GT_OQ)), ne));
             /* vlr_phong's 0: neither term; then o is left as it is */
             __m256d on = _mm256_and_pd(lit, _mm256_or_pd(_mm256_cmp_pd(diff, zero, _CMP_NEQ_UQ),
                                                          _mm256_cmp_pd(spec, zero, _CMP_NEQ_UQ)));
             for (int i = 0; i < 3; i++) {
                 __m256d add = _mm256_mul_pd(_mm256_set1_pd((double)lt->rgb[i]),
-                                            _mm256_add_pd(_mm256_mul_pd(diff, _mm256_set1_pd(ln->c[i])), spec));
+                                            _mm256_add_pd(_mm256_mul_pd(diff, _mm256_set1_pd(fv[1 + i])), spec));
                 o[i] = _mm256_blendv_pd(o[i], _mm256_add_pd(o[i], add), on);
             }
         }
