@@ -83,9 +83,9 @@ typedef struct vlp_fast {
     size_t n_fine;                  /* its units that are 1 */
 } vlp_fast;
 
-/* VL_NOFAST (tests): "simd" leaves the fast path without its scans and
- * SSE2 placing, "map" without its view map (render/fast.c), any other
- * value but "0" turns it off.  Whether it says `what` ("simd", "map"),
+/* VL_NOFAST (tests): "simd" leaves the fast path without its scans, SSE2
+ * placing and shading in fours, "map" without its view map
+ * (render/fast.c), any other value but "0" turns it off.  Whether it says `what` ("simd", "map"),
  * or with NULL whether it turns the fast path off. */
 int vlp_nofast(const char *what);
 

@@ -179,6 +179,12 @@ static void transform(const scene *sc)
     }
 }
 
+/* The exponent N of sc's DVR object. */
+static double exponent(const scene *sc)
+{
+    return sc->ne < 0 ? 0 : sc->ne > 0 ? sc->ne : sc->point ? 7.5 : 12;
+}
+
 /* Render sc with VL_NOFAST = nofast (NULL: unset) on `threads` threads;
  * the pixels (malloc'd).  fast: whether the object took the fast path;
  * four: whether its samples are shaded four at once (vlr_shade4). */
@@ -240,7 +246,7 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
         vlSet(VL_KA, 0.3);
         vlSet(VL_KD, 0.6);
         vlSet(VL_KS, sc->ks0 ? 0 : 0.4);
-        vlSet(VL_N, sc->ne < 0 ? 0 : sc->ne > 0 ? sc->ne : sc->point ? 7.5 : 12);
+        vlSet(VL_N, exponent(sc));
     }
     vlEnd();
     assert_vlerror(ERR_OK);
@@ -322,7 +328,7 @@ static void check(const scene *sc)
     assert_memory_equal(fast, scalar, W * H * 3);
     /* four at once: lean DVR of a whole exponent on uint8 trilinear data,
      * where the processor has AVX2, and never without the simd paths */
-    double ne = sc->ne < 0 ? 0 : sc->ne > 0 ? sc->ne : sc->point ? 7.5 : 12;
+    double ne = exponent(sc);
     int lean = sc->lean && !sc->mip && !sc->unlit && !sc->no_normals && !sc->point &&
                !sc->fdata && !sc->nearest && ne == floor(ne);
     assert_int_equal(four, lean && vlr_simd_ok());
