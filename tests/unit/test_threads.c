@@ -7,7 +7,6 @@
  * gets threads of its own.  Also built with ThreadSanitizer (make
  * check-tsan), which leaves the fork out.
  */
-#include <pthread.h>
 #include <signal.h>
 #include <stdatomic.h>
 #include <sys/wait.h>
@@ -55,12 +54,22 @@ static void test_every_item_once(void **state)
 
 #define SLOW 40
 
+/* A number for the calling thread, given at its first call: a thread
+ * started anew gets a new one, even where the system reuses its handle. */
+static int thread_number(void)
+{
+    static atomic_int last;
+    static _Thread_local int mine;
+    if (!mine)
+        mine = atomic_fetch_add(&last, 1) + 1;
+    return mine;
+}
+
 /* The thread that ran each of SLOW items, each taking 5 ms: long enough
  * for a woken thread to take some. */
 static void who_item(void *ctx, int item)
 {
-    pthread_t *who = ctx;
-    who[item] = pthread_self();
+    ((int *)ctx)[item] = thread_number();
     nanosleep(&(struct timespec){0, 5000000}, NULL);
 }
 
@@ -69,20 +78,20 @@ static void who_item(void *ctx, int item)
 static void test_threads_are_kept(void **state)
 {
     (void)state;
-    pthread_t me = pthread_self(), other[2] = {me, me};
+    int me = thread_number(), other[2] = {me, me};
     for (int loop = 0; loop < 2; loop++) {
-        pthread_t who[SLOW];
+        int who[SLOW];
         vl_parallel_for(SLOW, 2, who_item, who);
         for (int i = 0; i < SLOW; i++) {
-            if (pthread_equal(who[i], me))
+            if (who[i] == me)
                 continue;
-            if (pthread_equal(other[loop], me))
+            if (other[loop] == me)
                 other[loop] = who[i];
-            assert_true(pthread_equal(who[i], other[loop]));   /* two threads, no more */
+            assert_int_equal(who[i], other[loop]);   /* two threads, no more */
         }
-        assert_false(pthread_equal(other[loop], me));
+        assert_int_not_equal(other[loop], me);
     }
-    assert_true(pthread_equal(other[0], other[1]));
+    assert_int_equal(other[0], other[1]);
 }
 
 static void test_loops_back_to_back(void **state)
