@@ -73,18 +73,13 @@ static vlp_op make_op(vlp_kind kind, vlint fields)
                      (unsigned)(fields));                                           \
     } while (0)
 
-VL_API void vlSet(vlint fields, vlfloat c)
+/* vlSet outside a field function, and every failing call: out of line,
+ * so the call field functions make once a sample needs no stack frame. */
+static __attribute__((noinline)) void set_slow(vlint fields, vlfloat c)
 {
     if (vla_tls.place == VLA_FIELDFN) {
-        /* the command field functions call most, once a sample: straight
-         * into the sample, without an op (a constant does not read p).
-         * vla_enter has nothing to check here: a field function runs only
-         * while the library is live, and vlSet's scope holds it. */
         CHECK_FIELDS(vlSet, fields);
-        if (fn_may_set(VLA_vlSet, fields)) {
-            vlp_set(vla_tls.sample, fields, c);
-            vla_ok();
-        }
+        fn_may_set(VLA_vlSet, fields);   /* fails: the fast path let it through */
         return;
     }
     VLA_ENTER(vlSet);
@@ -92,6 +87,21 @@ VL_API void vlSet(vlint fields, vlfloat c)
     vlp_op op = make_op(VLP_SET, fields);
     op.c = c;
     emit(VLA_vlSet, &op);
+}
+
+VL_API void vlSet(vlint fields, vlfloat c)
+{
+    /* in a field function, the command they call most, once a sample:
+     * straight into the sample, without an op (a constant does not read
+     * p).  vla_enter has nothing to check here: a field function runs
+     * only while the library is live, and vlSet's scope holds it. */
+    vlp_sample *s = vla_tls.sample;
+    if (vla_tls.place != VLA_FIELDFN || !vls_fields_valid(fields) || (fields & ~s->allowed)) {
+        set_slow(fields, c);
+        return;
+    }
+    vlp_set(s, fields, c);
+    vla_ok();
 }
 
 /* A dataset id used by a field command: ERR_BADID when unknown. */

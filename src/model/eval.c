@@ -181,6 +181,29 @@ int vlp_eval_world(vlp_sample *s, const vls_object *o, const double x[3], int ne
     return 1;
 }
 
+int vlp_eval_line(vlp_sample *s, const vls_object *o, const vlp_line *ln, int need, long *i)
+{
+    int first = need == VL_O && o->an;
+    for (long k = *i;; k++) {
+        double t = ln->t0 + ((double)k + 0.5) * ln->h, x[3];
+        if (!(t < ln->t1)) {
+            *i = k;
+            return 0;
+        }
+        vl_v3_madd(x, ln->o, ln->d, t);
+        if (!locate(s, o, x, 0))
+            continue;
+        if (first)
+            run_list(s, &o->an->first_ops);
+        else
+            run(s, o->n_ops, need);
+        if (s->f[0] > 0) {
+            *i = k;
+            return 1;
+        }
+    }
+}
+
 void vlp_eval_more(vlp_sample *s, int had, int need)
 {
     const vls_object *o = s->obj;
@@ -331,7 +354,20 @@ static __attribute__((noinline)) void exec_normal(vlp_sample *s, const vlp_op *o
 /* One op on sample s: vlp_exec, inline in the program's loops. */
 static inline __attribute__((always_inline)) void exec_op(vlp_sample *s, const vlp_op *op)
 {
+    /* the two kinds most programs run at every sample as plain branches:
+     * the switch's indirect jump cost 5% of Figure 8.3's time */
+    if (op->kind == VLP_FUNCTION) {
+        exec_function(s, op);
+        return;
+    }
+    if (op->kind == VLP_MAP) {
+        vlp_set(s, op->fields, vlp_map_value(op->map, op->j, s->f[op->src]));
+        return;
+    }
     switch (op->kind) {
+    case VLP_FUNCTION:
+    case VLP_MAP:
+        break;   /* above */
     case VLP_SET:
         vlp_set(s, op->fields, op->c);
         break;
@@ -340,9 +376,6 @@ static inline __attribute__((always_inline)) void exec_op(vlp_sample *s, const v
         set_fields(s, op->fields, op->normalise ? vld_normalise(op->ds, v) : v, op);
         break;
     }
-    case VLP_MAP:
-        vlp_set(s, op->fields, vlp_map_value(op->map, op->j, s->f[op->src]));
-        break;
     case VLP_LATHE:
         vlp_set(s, op->fields, vlp_lathe_value(op, s->p));
         break;
@@ -354,9 +387,6 @@ static inline __attribute__((always_inline)) void exec_op(vlp_sample *s, const v
         break;
     case VLP_TILE:
         exec_tile(s, op);
-        break;
-    case VLP_FUNCTION:
-        exec_function(s, op);
         break;
     case VLP_ESTIMATE_NORMAL:
         exec_estimate(s);

@@ -56,6 +56,20 @@ typedef struct vlp_sample {
  * the sampled region or deformed out of the boundary: every field 0). */
 int vlp_eval_world(vlp_sample *s, const vls_object *o, const double x[3], int need);
 
+/* A line of samples of one object: depths t = t0 + (k + 1/2) h, k >= 0,
+ * t < t1, at the world points o + t d (the renderer's march). */
+typedef struct vlp_line {
+    double o[3], d[3];
+    double t0, t1, h;
+} vlp_line;
+
+/* Evaluate object o for `need` (as vlp_eval_world) at the samples of line
+ * ln from sample *i on, until one is not empty and its opacity is above 0
+ * (the first a renderer composites): 1 then, with s that sample and *i its
+ * index; 0 when none is left (*i is then past the last).  One loop for the
+ * samples a ray passes over, most of them transparent. */
+int vlp_eval_line(vlp_sample *s, const vls_object *o, const vlp_line *ln, int need, long *i);
+
 /* Continue a sample evaluated for `had` so that it also holds `need`
  * (the renderer's lazy rule: opacity first, the rest where it is not 0). */
 void vlp_eval_more(vlp_sample *s, int had, int need);

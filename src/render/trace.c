@@ -524,15 +524,19 @@ static void march_one(path *p, vlr_stream *s)
 {
     const vlr_obj *ob = s->ob;
     int need = p->shadow ? ob->need_shadow : ob->need_scan;
+    const vlp_line ln = {{p->r.o[0], p->r.o[1], p->r.o[2]}, {p->r.d[0], p->r.d[1], p->r.d[2]},
+                         s->t0, s->t1, ob->step};
     while (s->state == ST_SAMPLE) {
         double x[3];
         vlp_sample smp;
-        vl_v3_madd(x, p->r.o, p->r.d, s->t);
-        if (vlp_eval_world(&smp, ob->o, x, need))
+        if (vlp_eval_line(&smp, ob->o, &ln, need, &s->i)) {
+            seek(p, s);   /* s->t: the sample's depth */
+            vl_v3_madd(x, p->r.o, p->r.d, s->t);
             dvr(p, ob, &smp, need, x);
-        if (p->a >= VLR_OPAQUE)
-            return;
-        s->i++;
+            if (p->a >= VLR_OPAQUE)
+                return;
+            s->i++;
+        }
         seek(p, s);
     }
 }
