@@ -143,6 +143,20 @@ static void scan_setup(vlr_fast *fa)
         pf->mono && pf->n_gap > 0 && pf->gap_lo[0] == -INFINITY ? pf->gap_hi[0] : -INFINITY;
 }
 
+/* The first transparent gap as the bounds of one closed interval: a
+ * sample whose value lies in it is transparent without its opacity being
+ * computed (most of the samples the march reads are). */
+static void dvr_gap(vlr_fast *fa)
+{
+    const vlp_fast *pf = fa->pf;
+    fa->glo = INFINITY;
+    fa->ghi = -INFINITY;
+    if (pf->n_gap <= 0)
+        return;
+    fa->glo = pf->gap_closed[0][0] ? pf->gap_lo[0] : nextafter(pf->gap_lo[0], INFINITY);
+    fa->ghi = pf->gap_closed[0][1] ? pf->gap_hi[0] : nextafter(pf->gap_hi[0], -INFINITY);
+}
+
 /* Whether a lean object's DVR samples may be shaded four at once
  * (vlr_shade4: uint8 trilinear data, a whole exponent). */
 static int shade4_ok(const vlr_fast *fa)
@@ -193,6 +207,7 @@ void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
     for (int l = 0; l < c->n_lights; l++)
         fa->lean &= c->s->lights[l].directional;
     scan_setup(fa);
+    dvr_gap(fa);
     fa->shade4 = shade4_ok(fa);
     ob->fast = fa;
 }
@@ -1044,6 +1059,8 @@ static inline int cell_clear(const vlp_fast *f, const fsample *fs)
         const vlp_fast *f = fa->pf;                                                     \
         read_at(fa, fs);                                                                \
         double v = f->va + f->vb * recon(fa, d, fs, nn);                                \
+        if (v >= fa->glo && v <= fa->ghi)                                               \
+            return 0;                                                                   \
         double o = vlr_opacity(opacity_at(f, v));                                       \
         if (o == 0)                                                                     \
             return 0;                                                                   \
@@ -1187,8 +1204,39 @@ MIP_SCAN(mip_f32, float, recon_f32, 0)
 MIP_SCAN(mip_f32_nn, float, recon_f32, 1)
 #undef MIP_SCAN
 
+/* The sample of ray fr nearest depth t, pick's depth on a nearby ray, as
+ * a lower bound of the ray's maximum for the scan: the greatest double
+ * below its opacity (so that it, or an earlier sample of the same
+ * opacity, is still the pick), and for an opacity that rises, its value
+ * (no sample of a lower value can tie then: model/fast.c's rises). */
+#define MIP_SEED(name, T, recon, nn)                                                    \
+    static void name(const vlr_fast *fa, const fray *fr, const T *d, long k, double t,  \
+                     fmip *m)                                                           \
+    {                                                                                   \
+        const vlp_fast *f = fa->pf;                                                     \
+        double ks = floor(t);   /* t: depth in steps from t0; sample i is at i + 1/2 */ \
+        if (!(ks >= (double)k && ks < (double)fr->n))                                   \
+            return;   /* outside the samples the view map leaves: all transparent */   \
+        fsample fs;                                                                     \
+        place(fa, fr, (long)ks, nn, &fs);                                               \
+        read_at(fa, &fs);                                                               \
+        double v = f->va + f->vb * recon(fa, d, &fs, nn);                               \
+        double o = opacity_at(f, v);                                                    \
+        if (!(o > 0))                                                                   \
+            return;                                                                     \
+        m->top = nextafter(o, 0);                                                       \
+        if (f->rises && v > m->seen)                                                    \
+            m->seen = v;                                                                \
+    }
+
+MIP_SEED(seed_u8, uint8_t, recon_u8, 0)
+MIP_SEED(seed_u8_nn, uint8_t, recon_u8, 1)
+MIP_SEED(seed_f32, float, recon_f32, 0)
+MIP_SEED(seed_f32_nn, float, recon_f32, 1)
+#undef MIP_SEED
+
 int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t0, double t1,
-                 double *best, double *tbest, float col[3])
+                 double *pick, double *best, double *tbest, float col[3])
 {
     const vlr_fast *fa = ob->fast;
     const vlp_fast *f = fa->pf;
@@ -1198,10 +1246,17 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
     long k;
     if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(fa, r->d, &fr, &k))
         return 0;
-    if (f->u8)
+    /* sample index i lies at depth t0 + (i + 1/2) step: the nearest to pick */
+    double ts = (*pick - t0) / ob->step;
+    if (f->u8) {
+        if (ts == ts)
+            (f->nn ? seed_u8_nn : seed_u8)(fa, &fr, f->u8, k, ts, &m);
         (f->nn ? mip_u8_nn : mip_u8)(fa, &fr, f->u8, k, &m);
-    else
+    } else {
+        if (ts == ts)
+            (f->nn ? seed_f32_nn : seed_f32)(fa, &fr, f->f32, k, ts, &m);
         (f->nn ? mip_f32_nn : mip_f32)(fa, &fr, f->f32, k, &m);
+    }
     if (m.ktop < 0)
         return 0;
     for (int i = 1; i <= 4; i++)
@@ -1209,5 +1264,6 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
     vlr_shade_ambient(c, ob, fv, col);
     *best = m.top;
     *tbest = t0 + ((double)m.ktop + 0.5) * ob->step;
+    *pick = *tbest;
     return 1;
 }

@@ -93,6 +93,8 @@ typedef struct vlr_fast {
     int simd_mip;                 /* the scan serves MIP (a non-decreasing opacity) */
     double delta;                 /* bound on a float value's error (v units) */
     double vstart;                /* MIP: below this value the opacity is <= 0 */
+    double glo, ghi;              /* DVR: the opacity is <= 0 for glo <= v <= ghi (the
+                                     first transparent gap; glo > ghi: none) */
     vlr_scan scan;                /* the scan's object part (the ray part per ray) */
     int shade4;                   /* DVR samples are shaded four at once: vlr_shade4 */
     vlr_vmap *vmap;               /* NULL: no orthographic view, or no memory for it */

@@ -105,10 +105,13 @@ int vlr_worker_init(vlr_worker *w, const vlr_ctx *c)
     w->streams = vl_calloc_lines(lv * (size_t)(c->n_objs > 0 ? c->n_objs : 1), sizeof *w->streams);
     w->gprev = vl_calloc_lines(lv * (size_t)(c->sum_surf > 0 ? c->sum_surf : 1), sizeof *w->gprev);
     w->cross = vl_calloc_lines(lv * (size_t)(c->max_surf > 0 ? c->max_surf : 1), sizeof *w->cross);
-    if (!w->streams || !w->gprev || !w->cross) {
+    w->pick = vl_calloc_lines(c->n_objs > 0 ? (size_t)c->n_objs : 1, sizeof *w->pick);
+    if (!w->streams || !w->gprev || !w->cross || !w->pick) {
         vlr_worker_free(w);
         return 0;
     }
+    for (int i = 0; i < c->n_objs; i++)
+        w->pick[i] = NAN;
     return 1;
 }
 
@@ -117,9 +120,11 @@ void vlr_worker_free(vlr_worker *w)
     vl_free(w->streams);
     vl_free(w->gprev);
     vl_free(w->cross);
+    vl_free(w->pick);
     w->streams = NULL;
     w->gprev = NULL;
     w->cross = NULL;
+    w->pick = NULL;
 }
 
 /* ---- compositing ------------------------------------------------------------ */
@@ -427,7 +432,8 @@ static void mip_scan(path *p, vlr_stream *s)
     double best = 0, tbest = 0;
     s->fast_pick = 0;
     if (ob->fast) {
-        s->fast_pick = vlr_fast_mip(p->w->c, ob, &p->r, s->t0, s->t1, &best, &tbest, s->col);
+        double *pick = &p->w->pick[ob - p->w->c->objs];
+        s->fast_pick = vlr_fast_mip(p->w->c, ob, &p->r, s->t0, s->t1, pick, &best, &tbest, s->col);
         s->state = s->fast_pick ? ST_MIP_PICK : ST_DONE;
         s->t = tbest;
         s->pick = (float)vlr_opacity(best);

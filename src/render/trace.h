@@ -97,6 +97,8 @@ typedef struct vlr_worker {
     struct vlr_stream *streams;    /* levels x n_objs */
     double *gprev;                 /* levels x sum_surf: DSR values at the previous sample */
     double *cross;                 /* levels x max_surf: DSR crossings of one interval */
+    double *pick;                  /* n_objs: the depth of each fast MIP object's pick on
+                                      the last ray that had one (NaN: none yet) */
 } vlr_worker;
 
 /* 0 when memory runs out (nothing held then). */
@@ -162,9 +164,13 @@ void vlr_fast_free(vlr_obj *ob);
 void vlr_fast_dvr(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t0, double t1,
                   int shadow, float rgb[3], float *a);
 /* MIP: the sample of greatest opacity in [t0, t1] (the first of equals):
- * 1 and its raw opacity, depth and ambient colour when one is > 0. */
+ * 1 and its raw opacity, depth and ambient colour when one is > 0.  *pick
+ * is the depth of a pick of a nearby ray (NaN: none), where this ray's
+ * sample, taken first, bounds its maximum from below so that the scan
+ * skips more (the pick is the same whatever it is); the pick's depth
+ * replaces it. */
 int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t0, double t1,
-                 double *best, double *tbest, float col[3]);
+                 double *pick, double *best, double *tbest, float col[3]);
 
 /* ---- shading (shade.c) -------------------------------------------------------- */
 
