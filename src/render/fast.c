@@ -89,8 +89,6 @@
 #include "model/plan.h"
 #include "render/fast.h"
 
-#define VLR_FAST_LIGHTS 8
-
 /* Whether field index i of f is a constant; its value in *c. */
 static int is_const(const vlp_fast *f, int i, double *c)
 {
@@ -381,10 +379,29 @@ static void vmap_band(void *ctx, int band)
  * block from the object's face, and a ray that meets none stops at once.
  * The box coordinates are whole numbers (units, with a voxel to spare),
  * so the floats of the map hold them exactly. */
+/* The shading terms of rays along d. */
+static void fshade_make(const vlr_ctx *c, const vlr_obj *ob, const double d[3], fshade *sh)
+{
+    const double *fv = ob->fast->f;
+    for (int i = 0; i < 3; i++)
+        sh->amb[i] = vlr_ambient(c, fv, i);
+    vl_v3_scale(sh->V, d, -1);
+    for (int l = 0; l < c->n_lights; l++)
+        if (c->lights[l].directional) {
+            vl_v3_add(sh->H[l], c->lights[l].l, sh->V);
+            vl_v3_normalize(sh->H[l]);
+        }
+}
+
 void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
 {
     vlr_fast *fa = ob->fast;
-    if (!fa || !c->cam.ortho || vlp_nofast("map"))
+    if (!fa || !c->cam.ortho)
+        return;
+    vl_v3_copy(fa->view_d, c->cam.d);
+    fshade_make(c, ob, fa->view_d, &fa->view);
+    fa->have_view = 1;
+    if (vlp_nofast("map"))
         return;
     const vlp_fast *f = fa->pf;
     const int *dim = unit_dim(f);
@@ -850,25 +867,18 @@ static inline double opacity_at(const vlp_fast *f, double v)
     return vlp_fast_node(f, f->field[0], v);
 }
 
-/* What the shading of one ray keeps: the view and each directional
- * light's half vector. */
-typedef struct fshade {
-    double V[3];
-    double H[VLR_FAST_LIGHTS][3];
-    double amb[3];                /* the ambient term of constant fields */
-} fshade;
 
-static void fshade_init(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, fshade *sh)
+
+/* Ray r's shading terms: the view's, made once a frame, for a ray of an
+ * orthographic view (vlr_fast_view), else own, made in it. */
+static const fshade *fshade_init(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r,
+                                 fshade *own)
 {
-    const double *fv = ob->fast->f;
-    for (int i = 0; i < 3; i++)
-        sh->amb[i] = vlr_ambient(c, fv, i);
-    vl_v3_scale(sh->V, r->d, -1);
-    for (int l = 0; l < c->n_lights; l++)
-        if (c->lights[l].directional) {
-            vl_v3_add(sh->H[l], c->lights[l].l, sh->V);
-            vl_v3_normalize(sh->H[l]);
-        }
+    const vlr_fast *fa = ob->fast;
+    if (fa->have_view && same3(r->d, fa->view_d))
+        return &fa->view;
+    fshade_make(c, ob, r->d, own);
+    return own;
 }
 
 /* The world normal N = -grad (not unit) of the sample read at fs. */
@@ -978,8 +988,8 @@ typedef struct fdvr {
     const fray *fr;
     double t0;
     int shadow;
-    int have_sh;                  /* sh is made at the first sample shaded */
-    fshade sh;
+    const fshade *sh;             /* made at the first sample shaded (NULL before) */
+    fshade own;                   /* sh when it is not the view's */
     float *rgb, acc;
     vlr_batch b;                  /* shade4: the samples not yet shaded */
 } fdvr;
@@ -998,7 +1008,7 @@ static void flush(fdvr *p)
     float col[4][3];
     if (!p->b.n)
         return;
-    vlr_shade4(p->c, p->ob, p->sh.amb, &p->sh.H[0][0], &p->b, col);
+    vlr_shade4(p->c, p->ob, p->sh->amb, &p->sh->H[0][0], &p->b, col);
     for (int j = 0; j < p->b.n; j++)
         add_colour(p, p->b.kk[j], col[j]);
     p->b.n = 0;
@@ -1024,9 +1034,9 @@ static inline void shade(fdvr *p, const fsample *fs, double v, long k, float kk)
     }
     flush(p);
     if (fa->lean)
-        colour_lean(p->c, p->ob, &p->sh, fs, col);
+        colour_lean(p->c, p->ob, p->sh, fs, col);
     else
-        colour(p->c, p->ob, p->r, &p->sh, fs, v, p->t0 + ((double)k + 0.5) * p->ob->step, col);
+        colour(p->c, p->ob, p->r, p->sh, fs, v, p->t0 + ((double)k + 0.5) * p->ob->step, col);
     add_colour(p, kk, col);
 }
 
@@ -1067,8 +1077,8 @@ static inline int cell_clear(const vlp_fast *f, const fsample *fs)
         double e = p->ob->expo;                                                         \
         float alpha = (float)(e == 1 ? o : 1 - pow(1 - o, e)), kk = (1 - p->acc) * alpha; \
         if (!p->shadow) {                                                               \
-            if (!p->have_sh)                                                            \
-                fshade_init(p->c, p->ob, p->r, &p->sh), p->have_sh = 1;                 \
+            if (!p->sh)                                                                 \
+                p->sh = fshade_init(p->c, p->ob, p->r, &p->own);                        \
             shade(p, fs, v, k, kk);                                                     \
         }                                                                               \
         p->acc += kk;                                                                   \

@@ -74,6 +74,16 @@ typedef struct vlr_vmap {
                                      both are not empty (a summed-area table) */
 } vlr_vmap;
 
+#define VLR_FAST_LIGHTS 8
+
+/* What the shading of a ray keeps: the view and each directional light's
+ * half vector, and the ambient term of constant fields. */
+typedef struct fshade {
+    double V[3];
+    double H[VLR_FAST_LIGHTS][3];
+    double amb[3];
+} fshade;
+
 /* An object's fast path: its program's fast form, and what the view adds
  * to it (vlr_fast_setup, vlr_fast_view). */
 typedef struct vlr_fast {
@@ -98,6 +108,9 @@ typedef struct vlr_fast {
     vlr_scan scan;                /* the scan's object part (the ray part per ray) */
     int shade4;                   /* DVR samples are shaded four at once: vlr_shade4 */
     vlr_vmap *vmap;               /* NULL: no orthographic view, or no memory for it */
+    int have_view;                /* an orthographic view: the shading of its rays, */
+    double view_d[3];             /* along view_d, is view (made once a frame) */
+    fshade view;
 } vlr_fast;
 
 /* Of the `valid` MIP samples k .. k + valid - 1 (the rest of the eight

@@ -123,8 +123,8 @@ void vlr_camera_footprint(const vlr_cam *cam, const double lo[3], const double h
 /* ---- clipping (clip.c) -------------------------------------------------------- */
 
 /* The part [*t0, *t1] of ray r (t in [0, r->tmax]) inside object o's
- * sampled region: a slab test against the world box, then exactly
- * against the object-space region [dlo, dhi] through the inverse matrix.
+ * sampled region: the object-space region [dlo, dhi], through the
+ * inverse matrix.
  * *fin and *fout name the faces the ray enters and leaves by (axis + 3
  * for the upper face), -1 when the interval starts at the origin or ends
  * at tmax.  Returns 0 when the ray misses. */
