@@ -109,7 +109,7 @@ static void scan_setup(vlr_fast *fa)
 {
     const vlp_fast *pf = fa->pf;
     vlr_scan *sc = &fa->scan;
-    fa->simd_mip = 0;
+    fa->simd_mip = fa->scan_ok = 0;
     if (!fa->simd || !vlr_simd_ok() || pf->nn || !simd_dims(pf))
         return;
     for (int a = 0; a < 3; a++) {
@@ -136,6 +136,7 @@ static void scan_setup(vlr_fast *fa)
     double n = fmax(fmax(pf->dim[0], pf->dim[1]), pf->dim[2]);
     fa->delta = fabs(pf->vb) * (3 * range * 1e-6 * n + 1e-6 * big) +
                 1e-6 * (fabs(pf->va) + fabs(pf->vb) * big);
+    fa->scan_ok = 1;
     fa->simd_mip = pf->mono;
     fa->vstart =
         pf->mono && pf->n_gap > 0 && pf->gap_lo[0] == -INFINITY ? pf->gap_hi[0] : -INFINITY;
@@ -143,16 +144,29 @@ static void scan_setup(vlr_fast *fa)
 
 /* The first transparent gap as the bounds of one closed interval: a
  * sample whose value lies in it is transparent without its opacity being
- * computed (most of the samples the march reads are). */
-static void dvr_gap(vlr_fast *fa)
+ * computed (most of the samples the march reads are); and for a DVR
+ * object (dvr), the bounds the AVX2 scan drops samples by. */
+static void dvr_gap(vlr_fast *fa, int dvr)
 {
     const vlp_fast *pf = fa->pf;
     fa->glo = INFINITY;
     fa->ghi = -INFINITY;
+    fa->simd_dvr = 0;
     if (pf->n_gap <= 0)
         return;
     fa->glo = pf->gap_closed[0][0] ? pf->gap_lo[0] : nextafter(pf->gap_lo[0], INFINITY);
     fa->ghi = pf->gap_closed[0][1] ? pf->gap_hi[0] : nextafter(pf->gap_hi[0], -INFINITY);
+    /* the scan's bounds: a float value beyond lo and below hi is within
+     * delta of a value strictly inside the gap (floats rounded inwards) */
+    double lo = pf->gap_lo[0] + fa->delta, hi = pf->gap_hi[0] - fa->delta;
+    float flo = (float)lo, fhi = (float)hi;
+    if ((double)flo < lo)
+        flo = nextafterf(flo, INFINITY);
+    if ((double)fhi > hi)
+        fhi = nextafterf(fhi, -INFINITY);
+    fa->slo = flo;
+    fa->shi = fhi;
+    fa->simd_dvr = dvr && fa->scan_ok && flo < fhi;
 }
 
 /* Whether a lean object's DVR samples may be shaded four at once
@@ -205,7 +219,7 @@ void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
     for (int l = 0; l < c->n_lights; l++)
         fa->lean &= c->s->lights[l].directional;
     scan_setup(fa);
-    dvr_gap(fa);
+    dvr_gap(fa, ob->type == VL_DVR);
     fa->shade4 = shade4_ok(fa);
     ob->fast = fa;
 }
@@ -1084,11 +1098,24 @@ static inline int cell_clear(const vlp_fast *f, const fsample *fs)
         p->acc += kk;                                                                   \
         return p->acc >= VLR_OPAQUE;                                                    \
     }                                                                                   \
+    static inline int name##_at(fdvr *p, const T *d, long k)                            \
+    {                                                                                   \
+        const vlr_fast *fa = p->ob->fast;                                               \
+        const vlp_fast *f = fa->pf;                                                     \
+        fsample fs;                                                                     \
+        place(fa, p->fr, k, nn, &fs);                                                   \
+        return !(f->clear && cell_clear(f, &fs)) && name##_one(p, d, k, &fs);           \
+    }                                                                                   \
     static void name(fdvr *p, const T *d, long k)                                       \
     {                                                                                   \
         const vlr_fast *fa = p->ob->fast;                                               \
         const vlp_fast *f = fa->pf;                                                     \
         const fray *fr = p->fr;                                                         \
+        vlr_scan sc;                                                                    \
+        int simd = !nn && fa->simd_dvr;                                                 \
+        if (simd)                                                                       \
+            scan_ray(fa, fr, &sc);                                                      \
+        long done = k;   /* the scan has taken the samples before it */                 \
         fwalk w;                                                                        \
         walk_init(&w, fa, fr, k);                                                       \
         while (k < fr->n) {                                                             \
@@ -1096,12 +1123,18 @@ static inline int cell_clear(const vlp_fast *f, const fsample *fs)
             if (walk_leap(&w, fa, fr, &k, leap))                                        \
                 continue;                                                               \
             long end = walk_end(&w, fr, k);                                             \
-            for (; !leap && k < end; k++) {                                             \
-                fsample fs;                                                             \
-                place(fa, fr, k, nn, &fs);                                              \
-                if (!(f->clear && cell_clear(f, &fs)) && name##_one(p, d, k, &fs))      \
-                    return;                                                             \
+            /* eight samples a scan, in order, across the block's end too \
+             * (as MIP's): a sample it drops is transparent */                  \
+            for (long s = k > done ? k : done; simd && !leap && s < end; s = done) {    \
+                int valid = fr->n - s < 8 ? (int)(fr->n - s) : 8;                       \
+                for (unsigned u = vlr_scan8_out(&sc, s, valid, fa->slo, fa->shi); u; u &= u - 1) \
+                    if (name##_at(p, d, s + __builtin_ctz(u)))                          \
+                        return;                                                         \
+                done = s + valid;                                                       \
             }                                                                           \
+            for (; !simd && !leap && k < end; k++)                                      \
+                if (name##_at(p, d, k))                                                 \
+                    return;                                                             \
             k = end;                                                                    \
             walk_step(&w, f);                                                           \
         }                                                                               \

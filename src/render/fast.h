@@ -100,7 +100,10 @@ typedef struct vlr_fast {
                                      an SSE2 pair, and the scans and vlr_shade4 may run */
     int n[3];
     ptrdiff_t st[3];              /* element offset of the next voxel (0 when n = 1) */
+    int scan_ok;                  /* the scans may run (scan and delta are made) */
     int simd_mip;                 /* the scan serves MIP (a non-decreasing opacity) */
+    int simd_dvr;                 /* the scan serves DVR: vlr_scan8_out with slo, shi */
+    float slo, shi;
     double delta;                 /* bound on a float value's error (v units) */
     double vstart;                /* MIP: below this value the opacity is <= 0 */
     double glo, ghi;              /* DVR: the opacity is <= 0 for glo <= v <= ghi (the
@@ -120,6 +123,12 @@ typedef struct vlr_fast {
  * rises (sc->rises), only an earlier one counts, as an earlier sample of
  * a lower value may have the same opacity and then be the pick. */
 unsigned vlr_scan8_min(const vlr_scan *sc, long k, int valid, float min, float delta);
+
+/* Of the `valid` DVR samples k .. k + valid - 1: bit j clear when sample
+ * k + j's float value lies in (lo, hi), so that its value lies in the
+ * first transparent gap (lo and hi the gap's ends moved in by delta):
+ * the sample is then transparent and is not evaluated. */
+unsigned vlr_scan8_out(const vlr_scan *sc, long k, int valid, float lo, float hi);
 
 /* Up to four samples of a ray waiting for their colours (fast.c). */
 typedef struct vlr_batch {

@@ -1,7 +1,8 @@
 /*
- * fast_simd.c - the AVX2 scan of the fast path's MIP (fast.h): eight
+ * fast_simd.c - the AVX2 scans of the fast path (fast.h): eight
  * consecutive samples of a ray placed, reconstructed trilinearly and
- * tested at once, in float.
+ * tested at once, in float (MIP: against the maximum; DVR: against the
+ * first transparent gap).
  *
  * The voxels are gathered with 32-bit loads at each corner's offset: for
  * uint8 data one load holds a corner and its neighbour along x (the next
@@ -135,6 +136,16 @@ __attribute__((target("avx2,fma"))) unsigned vlr_scan8_min(const vlr_scan *sc, l
     }
     __m256 thr = _mm256_max_ps(_mm256_sub_ps(m, _mm256_set1_ps(2 * delta)), _mm256_set1_ps(min));
     return (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(v, thr, _CMP_GE_OQ));
+}
+
+__attribute__((target("avx2,fma"))) unsigned vlr_scan8_out(const vlr_scan *sc, long k, int valid,
+                                                           float lo, float hi)
+{
+    __m256 v = values(sc, k);
+    /* a NaN compares false: kept */
+    __m256 in = _mm256_and_ps(_mm256_cmp_ps(v, _mm256_set1_ps(lo), _CMP_GT_OQ),
+                              _mm256_cmp_ps(v, _mm256_set1_ps(hi), _CMP_LT_OQ));
+    return ~(unsigned)_mm256_movemask_ps(in) & ((1u << valid) - 1);
 }
 
 /* ---- the lean shading of four samples ---------------------------------------- */
@@ -308,6 +319,11 @@ unsigned vlr_scan8_min(const vlr_scan *sc, long k, int valid, float min, float d
 {
     (void)sc, (void)k, (void)valid, (void)min, (void)delta;
     return 0xff;
+}
+unsigned vlr_scan8_out(const vlr_scan *sc, long k, int valid, float lo, float hi)
+{
+    (void)sc, (void)k, (void)lo, (void)hi;
+    return (1u << valid) - 1;
 }
 
 #endif

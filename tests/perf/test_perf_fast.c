@@ -9,7 +9,8 @@
  * be the fast one's bytes.  The scenes cover DVR with and without
  * normals, lit and unlit, point and directional lights, vlFlipNormal,
  * constant colours under directional lights (shaded four samples at once
- * with AVX2, which must be seen to happen where the processor has it),
+ * with AVX2, which must be seen to happen where the processor has it, as
+ * must the AVX2 scan of trilinear DVR samples for transparent values),
  * MIP with non-decreasing and other
  * transfer functions, ramps and lookup tables, nearest and trilinear
  * filters, uint8 and float data, normalisation, a step size other than
@@ -185,11 +186,16 @@ static double exponent(const scene *sc)
     return sc->ne < 0 ? 0 : sc->ne > 0 ? sc->ne : sc->point ? 7.5 : 12;
 }
 
+/* What render() saw of the object's fast path: its samples shaded four at
+ * once (vlr_shade4), its DVR samples scanned eight at once (vlr_scan8_out),
+ * its opacity with a transparent gap. */
+enum { P_FOUR = 1, P_SCAN = 2, P_GAP = 4 };
+
 /* Render sc with VL_NOFAST = nofast (NULL: unset) on `threads` threads;
  * the pixels (malloc'd).  fast: whether the object took the fast path;
- * four: whether its samples are shaded four at once (vlr_shade4). */
+ * paths: the P_ bits. */
 static unsigned char *render(const scene *sc, const char *nofast, const char *threads, int *fast,
-                             int *four)
+                             int *paths)
 {
     const char *out = vlt_path(sc->pfm ? "fast.pfm" : "fast.ppm");
     if (nofast)
@@ -255,7 +261,10 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
     vlr_ctx c;   /* the render's view of the object, made as the scene's vlEnd makes it */
     assert_true(vls_prepare(vla_g.scene));
     assert_true(vlr_ctx_init(&c, vla_g.scene));
-    *four = c.objs[0].fast && c.objs[0].fast->shade4;
+    const vlr_fast *fa = c.objs[0].fast;
+    *paths = !fa ? 0
+                 : (fa->shade4 ? P_FOUR : 0) | (fa->simd_dvr ? P_SCAN : 0) |
+                       (fa->pf->n_gap > 0 ? P_GAP : 0);
     vlr_ctx_free(&c);
     if (sc->second) {
         vlObject();                              /* general: a field function */
@@ -304,9 +313,9 @@ static char *float_image(const scene *sc, const char *nofast, size_t *n)
 
 static void check(const scene *sc)
 {
-    int f_fast, f_scalar, f_general, f_nomap, four, four_scalar, unused;
-    unsigned char *fast = render(sc, NULL, "2", &f_fast, &four);
-    unsigned char *scalar = render(sc, "simd", "2", &f_scalar, &four_scalar);
+    int f_fast, f_scalar, f_general, f_nomap, paths, paths_scalar, unused;
+    unsigned char *fast = render(sc, NULL, "2", &f_fast, &paths);
+    unsigned char *scalar = render(sc, "simd", "2", &f_scalar, &paths_scalar);
     unsigned char *general = render(sc, "1", "2", &f_general, &unused);
     unsigned char *nomap = render(sc, "map", "2", &f_nomap, &unused);
     int d1 = max_diff(fast, general), d2 = max_diff(scalar, general);
@@ -322,7 +331,8 @@ static void check(const scene *sc)
     assert_true(d2 <= 1);
     assert_true(distinct >= 12);   /* a picture, not a blank */
     /* the view map skips only samples the walk would skip, the scans only
-     * samples that cannot be the pick: the same bytes */
+     * samples that cannot be the pick (MIP) or are transparent (DVR): the
+     * same bytes */
     assert_true(f_nomap);
     assert_memory_equal(fast, nomap, W * H * 3);
     assert_memory_equal(fast, scalar, W * H * 3);
@@ -331,8 +341,11 @@ static void check(const scene *sc)
     double ne = exponent(sc);
     int lean = sc->lean && !sc->mip && !sc->unlit && !sc->no_normals && !sc->point &&
                !sc->fdata && !sc->nearest && ne == floor(ne);
-    assert_int_equal(four, lean && vlr_simd_ok());
-    assert_false(four_scalar);
+    assert_int_equal(!!(paths & P_FOUR), lean && vlr_simd_ok());
+    /* eight DVR samples scanned at once: trilinear data whose opacity has
+     * a transparent gap, where the processor has AVX2 */
+    assert_int_equal(!!(paths & P_SCAN), !sc->mip && !sc->nearest && (paths & P_GAP) && vlr_simd_ok());
+    assert_false(paths_scalar & (P_FOUR | P_SCAN));
     if (sc->lean) {   /* the colours' bits too, not only their bytes */
         size_t n1, n2;
         char *a = float_image(sc, NULL, &n1), *b = float_image(sc, "simd", &n2);
@@ -421,8 +434,8 @@ static void test_threads(void **state)
 {
     (void)state;
     const scene *sc = SCENE(.name = "threads", .xform = XF_ROTATED, .point = 1);
-    int f1, f3, four;
-    unsigned char *a = render(sc, NULL, "1", &f1, &four), *b = render(sc, NULL, "3", &f3, &four);
+    int f1, f3, paths;
+    unsigned char *a = render(sc, NULL, "1", &f1, &paths), *b = render(sc, NULL, "3", &f3, &paths);
     assert_true(f1 && f3);
     assert_memory_equal(a, b, W * H * 3);
     free(a);
