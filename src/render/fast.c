@@ -414,6 +414,9 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
         return;
     vl_v3_copy(fa->view_d, c->cam.d);
     fshade_make(c, ob, fa->view_d, &fa->view);
+    ray_step(ob, fa->view_d, fa->view_xd);
+    for (int a = 0; a < 3; a++)
+        fa->view_inv[a] = 1 / fa->view_xd[a];
     fa->have_view = 1;
     if (vlp_nofast("map"))
         return;
@@ -484,6 +487,13 @@ void vlr_fast_free(vlr_obj *ob)
 
 /* ---- one ray ---------------------------------------------------------------- */
 
+/* Whether a and b are the same vector (a zero's sign aside: it changes
+ * no step nor ratio the map uses, the step being made from it alone). */
+static inline int same3(const double a[3], const double b[3])
+{
+    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+}
+
 /* The line of ray r's samples in [t0, t1]; 0 when there are none. */
 static int fray_init(fray *fr, const vlr_obj *ob, const vlr_ray *r, double t0, double t1)
 {
@@ -498,20 +508,20 @@ static int fray_init(fray *fr, const vlr_obj *ob, const vlr_ray *r, double t0, d
     fr->n = n;
     if (!n)
         return 0;
+    const vlr_fast *fa = ob->fast;
     vl_v3_madd(p, r->o, r->d, t0 + 0.5 * s);
+    to_voxels(fa, p, fr->xs);
+    if (fa->have_view && same3(r->d, fa->view_d)) {   /* the view's: made once a frame */
+        vl_v3_copy(fr->xd, fa->view_xd);
+        vl_v3_copy(fr->inv, fa->view_inv);
+        return 1;
+    }
     ray_step(ob, r->d, fr->xd);
-    to_voxels(ob->fast, p, fr->xs);
     for (int a = 0; a < 3; a++)
         fr->inv[a] = 1 / fr->xd[a];
     return 1;
 }
 
-/* Whether a and b are the same vector (a zero's sign aside: it changes
- * no step nor ratio the map uses, the step being made from it alone). */
-static inline int same3(const double a[3], const double b[3])
-{
-    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
-}
 
 /* The map cell of the view's line through voxel point x: its index, -1
  * when the line meets no unit that is not empty, -2 when x is not finite

@@ -111,9 +111,10 @@ typedef struct vlr_fast {
     vlr_scan scan;                /* the scan's object part (the ray part per ray) */
     int shade4;                   /* DVR samples are shaded four at once: vlr_shade4 */
     vlr_vmap *vmap;               /* NULL: no orthographic view, or no memory for it */
-    int have_view;                /* an orthographic view: the shading of its rays, */
-    double view_d[3];             /* along view_d, is view (made once a frame) */
-    fshade view;
+    int have_view;                /* an orthographic view: its rays, along view_d, */
+    double view_d[3];             /* have the shading terms view, the sample step */
+    fshade view;                  /* view_xd and its inverse (made once a frame) */
+    double view_xd[3], view_inv[3];
 } vlr_fast;
 
 /* Of the `valid` MIP samples k .. k + valid - 1 (the rest of the eight
