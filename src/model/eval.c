@@ -119,12 +119,22 @@ static inline __attribute__((always_inline)) int locate(vlp_sample *s, const vls
     s->raw = raw;
     /* vl_mat_point less its copy (x is not q), written out: the hottest
      * lines (through vl_mat_point and copies, Figure 8.3 at 128^2 takes
-     * 2442M instructions against 2225M) */
+     * 2442M instructions against 2225M); for an object that is only
+     * scaled and moved, its diagonal: the same bits for a finite x, and
+     * for another the sample is empty either way (a coordinate that is
+     * not finite fails the region test).  5% of Figure 8.3's time. */
     const double(*m)[4] = o->inv.m;
     const double x0 = x[0], x1 = x[1], x2 = x[2];
-    const double q0 = m[0][0] * x0 + m[0][1] * x1 + m[0][2] * x2 + m[0][3];
-    const double q1 = m[1][0] * x0 + m[1][1] * x1 + m[1][2] * x2 + m[1][3];
-    const double q2 = m[2][0] * x0 + m[2][1] * x1 + m[2][2] * x2 + m[2][3];
+    double q0, q1, q2;
+    if (o->inv_diag) {
+        q0 = m[0][0] * x0 + m[0][3];
+        q1 = m[1][1] * x1 + m[1][3];
+        q2 = m[2][2] * x2 + m[2][3];
+    } else {
+        q0 = m[0][0] * x0 + m[0][1] * x1 + m[0][2] * x2 + m[0][3];
+        q1 = m[1][0] * x0 + m[1][1] * x1 + m[1][2] * x2 + m[1][3];
+        q2 = m[2][0] * x0 + m[2][1] * x1 + m[2][2] * x2 + m[2][3];
+    }
     store3(s->x, x0, x1, x2);
     store3(s->q, q0, q1, q2);
     store3(s->p, q0, q1, q2);

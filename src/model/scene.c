@@ -232,11 +232,24 @@ static void local_object(vls_object *o)
  * ancestors' transforms; o gets its world matrix, inverse and world box,
  * then its children theirs (their boxes are still the local ones when o's
  * matrix is made).  0 when a matrix is singular. */
+int vls_diag_only(const vl_mat4 *m)
+{
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++)
+            if (j != i && m->m[i][j] != 0)
+                return 0;
+        if (m->m[i][3] == 0 && signbit(m->m[i][3]))
+            return 0;
+    }
+    return 1;
+}
+
 static int place_object(vls_object *o, const vl_mat4 *outer)
 {
     object_matrix(o, outer);
     if (!vl_mat_invert(&o->inv, &o->m))
         return 0;
+    o->inv_diag = vls_diag_only(&o->inv);
     vl_mat_box(o->lo, o->hi, &o->m, o->dlo, o->dhi);
     if (o->n_children) {
         /* the children, placed in the world through the parent's transforms */

@@ -96,6 +96,8 @@ typedef struct vls_object {
     int index;                        /* among its parent's children (0-based) */
     vl_mat4 xform;                    /* own transforms, composed in call order */
     vl_mat4 m, inv;                   /* object -> world and back (vls_prepare) */
+    int inv_diag;                     /* inv scales and moves only, and no move is -0:
+                                         q = inv x needs only its diagonal (eval.c) */
     double lo[3], hi[3];              /* world box of the sampled region */
     double dlo[3], dhi[3];            /* object-space region sampled (boundary, FFD) */
     double elo[3], ehi[3];            /* the same with VLS_EPS to spare */
@@ -165,6 +167,12 @@ int vls_prepare(vls_scene *s);
  * Infinite for an infinite box: no samples. */
 #define VLS_MAX_SAMPLES (1 << 20)
 double vls_march_step(const vls_object *o);
+/* Whether m x, for finite x, is diag(m) x + t bit for bit (t: m's move):
+ * the terms off the diagonal are then zeros, which change a sum only in a
+ * zero's sign, and a move that is not -0 gives that sign as the full sum
+ * does (vls_object.inv_diag). */
+int vls_diag_only(const vl_mat4 *m);
+
 /* o's elo, ehi from its region dlo .. dhi (vls_prepare makes both; a
  * region set by hand needs this too). */
 void vls_region_margin(vls_object *o);
