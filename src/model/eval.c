@@ -36,14 +36,18 @@ static inline int inside(const double p[3], const double lo[3], const double hi[
 
 /* Run a user callback as `place` for sample s: the thread's current sample
  * and place are set around it, and the thread's error flag is kept, so a
- * callback's commands never change the flag its caller sees. */
+ * callback's commands never change the flag its caller sees.  The context
+ * is saved and restored whole, as one 16-byte move each way: field by
+ * field, its one-byte flag made a load wait on stores (4% of Figure 8.3's
+ * time). */
 #define VLP_CALLBACK(place_, s_, call)                                          \
     do {                                                                        \
-        vla_thread saved_ = vla_tls;                                            \
+        vla_thread saved_;                                                      \
+        memcpy(&saved_, &vla_tls, sizeof saved_);                               \
         vla_tls.place = (place_);                                               \
         vla_tls.sample = (s_);                                                  \
         call;                                                                   \
-        vla_tls = saved_;                                                       \
+        memcpy(&vla_tls, &saved_, sizeof saved_);                               \
     } while (0)
 
 static void boundary_box(const vls_object *o, double lo[3], double hi[3])
@@ -88,7 +92,6 @@ static void sample_init(vlp_sample *s, const vls_object *o)
     s->raw = 0;
     s->pc = 0;
     s->allowed = 0;
-    s->filter = o->set.filter;
     s->kid_valid = 0;
 }
 
@@ -338,10 +341,11 @@ static inline void exec_function(vlp_sample *s, const vlp_op *op)
     int allowed = s->allowed;
     const double *fnp = s->fnp;
     /* The filter is read only inside a field function (fields.c's
-     * current_filter), and each sets its own: only a function a function
-     * runs (fnp set) must give its caller's back.  Not saving it at the
-     * top also spares a load that waited on sample_init's stores of it
-     * (no store forwarding: 6% of Figure 8.3's time, perf). */
+     * current_filter), and each sets its own, so sample_init leaves it
+     * alone and only a function a function runs (fnp set) must give its
+     * caller's back.  Not saving it at the top also spares a load that
+     * waited on stores of it (no store forwarding: 6% of Figure 8.3's
+     * time, perf). */
     vld_filter filter;
     if (fnp)
         filter = s->filter;
