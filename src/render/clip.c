@@ -11,10 +11,21 @@
 
 #include "render/trace.h"
 
-/* Narrow [*t0, *t1] to the part of o + t d inside [lo, hi]; record the
- * faces that set the ends (axis, + 3 for the upper face). */
-static int slab(const double o[3], const double d[3], const double lo[3], const double hi[3],
-                double *t0, double *t1, int *fin, int *fout)
+/* The object-space form of direction d: od and the inverses slab takes. */
+static void dir_make(const vls_object *o, const double d[3], vlr_dir *v)
+{
+    vl_v3_copy(v->d, d);
+    vl_mat_dir(v->od, &o->inv, d);
+    for (int k = 0; k < 3; k++)
+        v->inv[k] = 1 / v->od[k];
+    v->set = 1;
+}
+
+/* Narrow [*t0, *t1] to the part of o + t d inside [lo, hi] (inv: 1 / d
+ * per axis); record the faces that set the ends (axis, + 3 for the upper
+ * face). */
+static int slab(const double o[3], const double d[3], const double inv[3], const double lo[3],
+                const double hi[3], double *t0, double *t1, int *fin, int *fout)
 {
     double a = *t0, b = *t1;
     int fa = -1, fb = -1;
@@ -24,7 +35,7 @@ static int slab(const double o[3], const double d[3], const double lo[3], const 
                 return 0;
             continue;
         }
-        double inv = 1 / d[k], ta = (lo[k] - o[k]) * inv, tb = (hi[k] - o[k]) * inv;
+        double ta = (lo[k] - o[k]) * inv[k], tb = (hi[k] - o[k]) * inv[k];
         int na = k, nb = k + 3;
         if (ta > tb) {
             double t = ta;
@@ -53,7 +64,9 @@ static int slab(const double o[3], const double d[3], const double lo[3], const 
     return 1;
 }
 
-int vlr_clip(const vls_object *o, const vlr_ray *r, double *t0, double *t1, int *fin, int *fout)
+/* vlr_clip with ray r's direction in object space, v. */
+static int clip_dir(const vls_object *o, const vlr_ray *r, const vlr_dir *v, double *t0,
+                    double *t1, int *fin, int *fout)
 {
     /* A ray without a finite direction (NaN from a bend through NaN
      * fields, a camera past the range of doubles) or origin is a miss:
@@ -61,15 +74,31 @@ int vlr_clip(const vls_object *o, const vlr_ray *r, double *t0, double *t1, int 
      * it would never leave the object (fuzz bug 8). */
     if (!vl_v3_finite(r->d) || !vl_v3_finite(r->o) || (r->d[0] == 0 && r->d[1] == 0 && r->d[2] == 0))
         return 0;
-    double a = 0, b = r->tmax, oo[3], od[3];
+    double a = 0, b = r->tmax, oo[3];
     vl_mat_point(oo, &o->inv, r->o);
-    vl_mat_dir(od, &o->inv, r->d);
-    if (!slab(oo, od, o->dlo, o->dhi, &a, &b, fin, fout) || !isfinite(b))
+    if (!slab(oo, v->od, v->inv, o->dlo, o->dhi, &a, &b, fin, fout) || !isfinite(b))
         return 0;                       /* no end: nothing a march could finish */
     *t0 = a;
     *t1 = b;
     return 1;
 }
+
+int vlr_clip(const vls_object *o, const vlr_ray *r, double *t0, double *t1, int *fin, int *fout)
+{
+    vlr_dir v;
+    dir_make(o, r->d, &v);
+    return clip_dir(o, r, &v, t0, t1, fin, fout);
+}
+
+int vlr_clip_obj(const vlr_obj *ob, const vlr_ray *r, double *t0, double *t1, int *fin, int *fout)
+{
+    const vlr_dir *v = &ob->view;
+    if (v->set && v->d[0] == r->d[0] && v->d[1] == r->d[1] && v->d[2] == r->d[2])
+        return clip_dir(ob->o, r, v, t0, t1, fin, fout);
+    return vlr_clip(ob->o, r, t0, t1, fin, fout);
+}
+
+void vlr_clip_view(vlr_obj *ob, const double d[3]) { dir_make(ob->o, d, &ob->view); }
 
 void vlr_face_normal(const vls_object *o, int f, double n[3])
 {

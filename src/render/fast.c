@@ -410,14 +410,12 @@ static void fshade_make(const vlr_ctx *c, const vlr_obj *ob, const double d[3], 
 void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
 {
     vlr_fast *fa = ob->fast;
-    if (!fa || !c->cam.ortho)
+    if (!fa || !ob->view.set)
         return;
-    vl_v3_copy(fa->view_d, c->cam.d);
-    fshade_make(c, ob, fa->view_d, &fa->view);
-    ray_step(ob, fa->view_d, fa->view_xd);
+    fshade_make(c, ob, ob->view.d, &fa->view);
+    ray_step(ob, ob->view.d, fa->view_xd);
     for (int a = 0; a < 3; a++)
         fa->view_inv[a] = 1 / fa->view_xd[a];
-    fa->have_view = 1;
     if (vlp_nofast("map"))
         return;
     const vlp_fast *f = fa->pf;
@@ -494,6 +492,13 @@ static inline int same3(const double a[3], const double b[3])
     return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
 }
 
+/* Whether r is a ray of the orthographic view (vlr_fast_view made its
+ * terms). */
+static inline int view_ray(const vlr_obj *ob, const vlr_ray *r)
+{
+    return ob->view.set && same3(r->d, ob->view.d);
+}
+
 /* The line of ray r's samples in [t0, t1]; 0 when there are none. */
 static int fray_init(fray *fr, const vlr_obj *ob, const vlr_ray *r, double t0, double t1)
 {
@@ -511,7 +516,7 @@ static int fray_init(fray *fr, const vlr_obj *ob, const vlr_ray *r, double t0, d
     const vlr_fast *fa = ob->fast;
     vl_v3_madd(p, r->o, r->d, t0 + 0.5 * s);
     to_voxels(fa, p, fr->xs);
-    if (fa->have_view && same3(r->d, fa->view_d)) {   /* the view's: made once a frame */
+    if (view_ray(ob, r)) {   /* the view's: made once a frame */
         vl_v3_copy(fr->xd, fa->view_xd);
         vl_v3_copy(fr->inv, fa->view_inv);
         return 1;
@@ -899,7 +904,7 @@ static const fshade *fshade_init(const vlr_ctx *c, const vlr_obj *ob, const vlr_
                                  fshade *own)
 {
     const vlr_fast *fa = ob->fast;
-    if (fa->have_view && same3(r->d, fa->view_d))
+    if (view_ray(ob, r))
         return &fa->view;
     fshade_make(c, ob, r->d, own);
     return own;

@@ -111,10 +111,9 @@ typedef struct vlr_fast {
     vlr_scan scan;                /* the scan's object part (the ray part per ray) */
     int shade4;                   /* DVR samples are shaded four at once: vlr_shade4 */
     vlr_vmap *vmap;               /* NULL: no orthographic view, or no memory for it */
-    int have_view;                /* an orthographic view: its rays, along view_d, */
-    double view_d[3];             /* have the shading terms view, the sample step */
-    fshade view;                  /* view_xd and its inverse (made once a frame) */
-    double view_xd[3], view_inv[3];
+    fshade view;                  /* an orthographic view's rays (ob->view set): their */
+    double view_xd[3], view_inv[3];   /* shading terms, sample step and its inverse,
+                                         made once a frame */
 } vlr_fast;
 
 /* Of the `valid` MIP samples k .. k + valid - 1 (the rest of the eight

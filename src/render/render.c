@@ -104,6 +104,8 @@ int vlr_ctx_init(vlr_ctx *c, const vls_scene *s)
         vlr_camera_init(&c->cam, s, c->objs, c->n_objs);
         for (int i = 0; i < c->n_objs; i++) {
             vlr_camera_footprint(&c->cam, c->objs[i].o->lo, c->objs[i].o->hi, c->objs[i].prect);
+            if (c->cam.ortho)
+                vlr_clip_view(&c->objs[i], c->cam.d);
             vlr_fast_view(c, &c->objs[i]);
         }
     }

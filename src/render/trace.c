@@ -169,7 +169,7 @@ static int open_streams(path *p, vlr_stream *st)
         vlr_stream *s = &st[n];
         if (!(ob->toggles & p->mask) || j == p->skip || (ob->type == VL_DSR && ob->n_surf == 0))
             continue;   /* API.md semantics 7: DSR without surfaces draws nothing */
-        if (!vlr_clip(ob->o, &p->r, &s->t0, &s->t1, &s->fin, &s->fout))
+        if (!vlr_clip_obj(ob, &p->r, &s->t0, &s->t1, &s->fin, &s->fout))
             continue;
         s->ob = ob;
         s->i = 0;

@@ -25,6 +25,13 @@
 struct vlr_fast;
 
 /* A top-level object as the renderer sees it. */
+/* A ray direction d in an object's space, as vlr_clip takes it: od = M^-1 d
+ * and 1 / od per axis (`set` 0: not made). */
+typedef struct vlr_dir {
+    int set;
+    double d[3], od[3], inv[3];
+} vlr_dir;
+
 typedef struct vlr_obj {
     const vls_object *o;
     int index;                 /* among the scene's top-level objects */
@@ -41,6 +48,7 @@ typedef struct vlr_obj {
     struct vlr_fast *fast;     /* the fast path (fast.h), NULL: the general loop */
     double prect[4];           /* orthographic views: the image rectangle (pixel units,
                                   x0 x1 y0 y1) outside which no ray meets the world box */
+    vlr_dir view;              /* orthographic views: the view's direction (clip.c) */
 } vlr_obj;
 
 typedef struct vlr_light {
@@ -129,6 +137,10 @@ void vlr_camera_footprint(const vlr_cam *cam, const double lo[3], const double h
  * for the upper face), -1 when the interval starts at the origin or ends
  * at tmax.  Returns 0 when the ray misses. */
 int vlr_clip(const vls_object *o, const vlr_ray *r, double *t0, double *t1, int *fin, int *fout);
+/* The same for a render's object: with the view's direction taken once a
+ * frame for the view's rays (vlr_clip_view: an orthographic view's). */
+int vlr_clip_obj(const vlr_obj *ob, const vlr_ray *r, double *t0, double *t1, int *fin, int *fout);
+void vlr_clip_view(vlr_obj *ob, const double d[3]);
 /* World-space normal (not unit) of face f of o's region, pointing out. */
 void vlr_face_normal(const vls_object *o, int f, double n[3]);
 
