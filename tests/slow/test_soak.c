@@ -18,7 +18,7 @@
  * quarantine keeps freed memory for a while) and glibc sees nothing: the
  * bounds are not checked there; the leak checker looks at the end instead.
  * The render threads are the default count, so worker threads' memory
- * counts too.
+ * counts too.  glibc's per-thread caches are off (main).
  */
 #include <malloc.h>
 #include <math.h>
@@ -243,8 +243,24 @@ static void test_soak_detects_a_leak(void **state)
         fail_msg("a leak of 48 bytes a scene went unseen");
 }
 
-int main(void)
+/* glibc counts the blocks its per-thread caches (tcache) keep as in use,
+ * and which render thread frees what, so which cache keeps it, changes
+ * with the scheduling: beside a busy core the heap so counted drifted by
+ * up to 19 kB over 1000 scenes in one run of five, with nothing leaked.
+ * The soak runs with those caches off (the process starts again so), and
+ * counts what the program holds. */
+#define NO_TCACHE "glibc.malloc.tcache_count=0"
+
+int main(int argc, char **argv)
 {
+    (void)argc;
+    const char *t = getenv("GLIBC_TUNABLES");
+    if (!SOAK_ASAN && (!t || !strstr(t, NO_TCACHE))) {
+        setenv("GLIBC_TUNABLES", NO_TCACHE, 1);
+        execv("/proc/self/exe", argv);
+        perror("test_soak: cannot start again without the thread caches");
+        return 1;
+    }
     const struct CMUnitTest tests[] = {cmocka_unit_test(test_soak), cmocka_unit_test(test_soak_detects_a_leak)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
