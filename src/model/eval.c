@@ -27,6 +27,21 @@ static inline int within(const double p[3], const double elo[3], const double eh
            p[2] >= elo[2] && p[2] <= ehi[2];
 }
 
+/* within() of the point (q0, q1, q2), x and y compared as an SSE2 pair:
+ * one branch where the six compares took six (a NaN is outside either way). */
+static inline int within_q(double q0, double q1, double q2, const double elo[3],
+                           const double ehi[3])
+{
+#ifdef __SSE2__
+    __m128d q = _mm_set_pd(q1, q0);
+    __m128d in = _mm_and_pd(_mm_cmpge_pd(q, _mm_loadu_pd(elo)), _mm_cmple_pd(q, _mm_loadu_pd(ehi)));
+    return (_mm_movemask_pd(in) == 3) & (q2 >= elo[2]) & (q2 <= ehi[2]);
+#else
+    const double q[3] = {q0, q1, q2};
+    return within(q, elo, ehi);
+#endif
+}
+
 static inline int inside(const double p[3], const double lo[3], const double hi[3])
 {
     double elo[3] = {lo[0] - VLS_EPS, lo[1] - VLS_EPS, lo[2] - VLS_EPS};
@@ -141,7 +156,7 @@ static inline __attribute__((always_inline)) int locate(vlp_sample *s, const vls
     store3(s->x, x0, x1, x2);
     store3(s->q, q0, q1, q2);
     store3(s->p, q0, q1, q2);
-    if (raw || (within(s->q, o->elo, o->ehi) &&
+    if (raw || (within_q(q0, q1, q2, o->elo, o->ehi) &&
                 ((!o->n_ffd && !o->n_stf) || deform(o, s->q, s->p, s))))
         return 1;
     s->empty = 1;
