@@ -198,7 +198,8 @@ static void restart(vlp_sample *s)
     s->fsrc = NULL;
 }
 
-int vlp_eval_world(vlp_sample *s, const vls_object *o, const double x[3], int need)
+static inline __attribute__((always_inline)) int eval_world(vlp_sample *s, const vls_object *o,
+                                                             const double x[3], int need)
 {
     if (!locate(s, o, x, 0))
         return 0;
@@ -209,9 +210,13 @@ int vlp_eval_world(vlp_sample *s, const vls_object *o, const double x[3], int ne
     return 1;
 }
 
+int vlp_eval_world(vlp_sample *s, const vls_object *o, const double x[3], int need)
+{
+    return eval_world(s, o, x, need);
+}
+
 int vlp_eval_line(vlp_sample *s, const vls_object *o, const vlp_line *ln, int need, long *i)
 {
-    int first = need == VL_O && o->an;
     for (long k = *i;; k++) {
         double t = ln->t0 + ((double)k + 0.5) * ln->h, x[3];
         if (!(t < ln->t1)) {
@@ -219,13 +224,7 @@ int vlp_eval_line(vlp_sample *s, const vls_object *o, const vlp_line *ln, int ne
             return 0;
         }
         vl_v3_madd(x, ln->o, ln->d, t);
-        if (!locate(s, o, x, 0))
-            continue;
-        if (first)
-            run_list(s, &o->an->first_ops);
-        else
-            run(s, o->n_ops, need);
-        if (s->f[0] > 0) {
+        if (eval_world(s, o, x, need) && s->f[0] > 0) {
             *i = k;
             return 1;
         }

@@ -385,14 +385,6 @@ static void vmap_band(void *ctx, int band)
         }
 }
 
-/* An orthographic view's rays are parallel: which units a ray meets
- * depends on where it crosses a plane only.  The map is made once per
- * render by projecting each unit that is not empty onto that plane (4M
- * instructions for a 128^2 x 84 volume, whatever the image size); a ray
- * then starts at the first unit it can meet instead of walking every
- * block from the object's face, and a ray that meets none stops at once.
- * The box coordinates are whole numbers (units, with a voxel to spare),
- * so the floats of the map hold them exactly. */
 /* The shading terms of rays along d. */
 static void fshade_make(const vlr_ctx *c, const vlr_obj *ob, const double d[3], fshade *sh)
 {
@@ -407,6 +399,15 @@ static void fshade_make(const vlr_ctx *c, const vlr_obj *ob, const double d[3], 
         }
 }
 
+/* An orthographic view's rays are parallel: which units a ray meets
+ * depends on where it crosses a plane only.  The map is made once per
+ * render by projecting each unit that is not empty onto that plane (4M
+ * instructions for a 128^2 x 84 volume, whatever the image size); a ray
+ * then starts at the first unit it can meet instead of walking every
+ * block from the object's face, and a ray that meets none stops at once.
+ * The box coordinates are whole numbers (units, with a voxel to spare),
+ * so the floats of the map hold them exactly.  What the view's rays
+ * share, their shading terms and sample step, is made here too. */
 void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
 {
     vlr_fast *fa = ob->fast;
@@ -526,7 +527,6 @@ static int fray_init(fray *fr, const vlr_obj *ob, const vlr_ray *r, double t0, d
         fr->inv[a] = 1 / fr->xd[a];
     return 1;
 }
-
 
 /* The map cell of the view's line through voxel point x: its index, -1
  * when the line meets no unit that is not empty, -2 when x is not finite
@@ -896,8 +896,6 @@ static inline double opacity_at(const vlp_fast *f, double v)
     return vlp_fast_node(f, f->field[0], v);
 }
 
-
-
 /* Ray r's shading terms: the view's, made once a frame, for a ray of an
  * orthographic view (vlr_fast_view), else own, made in it. */
 static const fshade *fshade_init(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r,
@@ -1193,20 +1191,43 @@ typedef struct fmip {
  * opacity through the scan, dropping samples below the greatest value so
  * far; each block whose bound cannot beat the maximum is skipped. */
 #define MIP_SCAN(name, T, recon, nn)                                                    \
-    static inline void name##_one(const vlr_fast *fa, const fray *fr, const T *d, long k, \
-                                  int mono, fmip *m)                                    \
+    static inline double name##_value(const vlr_fast *fa, const fray *fr, const T *d, long k) \
     {                                                                                   \
         const vlp_fast *f = fa->pf;                                                     \
         fsample fs;                                                                     \
         place(fa, fr, k, nn, &fs);                                                      \
         read_at(fa, &fs);                                                               \
-        double v = f->va + f->vb * recon(fa, d, &fs, nn);                               \
+        return f->va + f->vb * recon(fa, d, &fs, nn);                                   \
+    }                                                                                   \
+    /* The sample nearest depth t (in steps from the ray's t0: sample i is \
+     * at i + 1/2), a pick's depth on a nearby ray, as a lower bound of the \
+     * ray's maximum: the greatest double below its opacity (so that it, \
+     * or an earlier sample of the same opacity, is still the pick), and \
+     * for an opacity that rises, its value (no sample of a lower value \
+     * can tie then: model/fast.c's rises). */                             \
+    static void name##_seed(const vlr_fast *fa, const fray *fr, const T *d, long k, double t, \
+                            fmip *m)                                                    \
+    {                                                                                   \
+        double ks = floor(t);                                                           \
+        if (!(ks >= (double)k && ks < (double)fr->n))                                   \
+            return;   /* outside the samples the view map leaves: all transparent */   \
+        double v = name##_value(fa, fr, d, (long)ks), o = opacity_at(fa->pf, v);        \
+        if (!(o > 0))                                                                   \
+            return;                                                                     \
+        m->top = nextafter(o, 0);                                                       \
+        if (fa->pf->rises && v > m->seen)                                               \
+            m->seen = v;                                                                \
+    }                                                                                   \
+    static inline void name##_one(const vlr_fast *fa, const fray *fr, const T *d, long k, \
+                                  int mono, fmip *m)                                    \
+    {                                                                                   \
+        double v = name##_value(fa, fr, d, k);                                          \
         if (mono) {                                                                     \
             if (!(v >= m->seen))                                                        \
                 return;                                                                 \
             m->seen = v;                                                                \
         }                                                                               \
-        double o = opacity_at(f, v);                                                    \
+        double o = opacity_at(fa->pf, v);                                               \
         if (o > m->top) {                                                               \
             m->top = o;                                                                 \
             m->vtop = v;                                                                \
@@ -1262,37 +1283,6 @@ MIP_SCAN(mip_f32, float, recon_f32, 0)
 MIP_SCAN(mip_f32_nn, float, recon_f32, 1)
 #undef MIP_SCAN
 
-/* The sample of ray fr nearest depth t, pick's depth on a nearby ray, as
- * a lower bound of the ray's maximum for the scan: the greatest double
- * below its opacity (so that it, or an earlier sample of the same
- * opacity, is still the pick), and for an opacity that rises, its value
- * (no sample of a lower value can tie then: model/fast.c's rises). */
-#define MIP_SEED(name, T, recon, nn)                                                    \
-    static void name(const vlr_fast *fa, const fray *fr, const T *d, long k, double t,  \
-                     fmip *m)                                                           \
-    {                                                                                   \
-        const vlp_fast *f = fa->pf;                                                     \
-        double ks = floor(t);   /* t: depth in steps from t0; sample i is at i + 1/2 */ \
-        if (!(ks >= (double)k && ks < (double)fr->n))                                   \
-            return;   /* outside the samples the view map leaves: all transparent */   \
-        fsample fs;                                                                     \
-        place(fa, fr, (long)ks, nn, &fs);                                               \
-        read_at(fa, &fs);                                                               \
-        double v = f->va + f->vb * recon(fa, d, &fs, nn);                               \
-        double o = opacity_at(f, v);                                                    \
-        if (!(o > 0))                                                                   \
-            return;                                                                     \
-        m->top = nextafter(o, 0);                                                       \
-        if (f->rises && v > m->seen)                                                    \
-            m->seen = v;                                                                \
-    }
-
-MIP_SEED(seed_u8, uint8_t, recon_u8, 0)
-MIP_SEED(seed_u8_nn, uint8_t, recon_u8, 1)
-MIP_SEED(seed_f32, float, recon_f32, 0)
-MIP_SEED(seed_f32_nn, float, recon_f32, 1)
-#undef MIP_SEED
-
 int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t0, double t1,
                  double *pick, double *best, double *tbest, float col[3])
 {
@@ -1308,11 +1298,11 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
     double ts = (*pick - t0) / ob->step;
     if (f->u8) {
         if (ts == ts)
-            (f->nn ? seed_u8_nn : seed_u8)(fa, &fr, f->u8, k, ts, &m);
+            (f->nn ? mip_u8_nn_seed : mip_u8_seed)(fa, &fr, f->u8, k, ts, &m);
         (f->nn ? mip_u8_nn : mip_u8)(fa, &fr, f->u8, k, &m);
     } else {
         if (ts == ts)
-            (f->nn ? seed_f32_nn : seed_f32)(fa, &fr, f->f32, k, ts, &m);
+            (f->nn ? mip_f32_nn_seed : mip_f32_seed)(fa, &fr, f->f32, k, ts, &m);
         (f->nn ? mip_f32_nn : mip_f32)(fa, &fr, f->f32, k, &m);
     }
     if (m.ktop < 0)

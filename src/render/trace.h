@@ -24,7 +24,6 @@
 
 struct vlr_fast;
 
-/* A top-level object as the renderer sees it. */
 /* A ray direction d in an object's space, as vlr_clip takes it: od = M^-1 d
  * and 1 / od per axis (`set` 0: not made). */
 typedef struct vlr_dir {
@@ -32,6 +31,7 @@ typedef struct vlr_dir {
     double d[3], od[3], inv[3];
 } vlr_dir;
 
+/* A top-level object as the renderer sees it. */
 typedef struct vlr_obj {
     const vls_object *o;
     int index;                 /* among the scene's top-level objects */
