@@ -137,13 +137,15 @@ void vl_mat_box(double lo_out[3], double hi_out[3], const vl_mat4 *a,
                 const double lo[3], const double hi[3])
 {
     double l[3], h[3];
-    for (int c = 0; c < 8; c++) {
+    vl_mat_point(l, a, lo);   /* corner 0, then the seven others */
+    vl_v3_copy(h, l);
+    for (int c = 1; c < 8; c++) {
         double p[3] = {c & 1 ? hi[0] : lo[0], c & 2 ? hi[1] : lo[1], c & 4 ? hi[2] : lo[2]};
         double q[3];
         vl_mat_point(q, a, p);
         for (int i = 0; i < 3; i++) {
-            if (c == 0 || q[i] < l[i]) l[i] = q[i];
-            if (c == 0 || q[i] > h[i]) h[i] = q[i];
+            if (q[i] < l[i]) l[i] = q[i];
+            if (q[i] > h[i]) h[i] = q[i];
         }
     }
     vl_v3_copy(lo_out, l);

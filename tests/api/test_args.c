@@ -561,7 +561,7 @@ static void test_failed_calls_leave_fields(void **state)
         if (vlError() != ERR_OK)
             fail_msg("%s: the scene's vlEnd gave %s", c->what, vlErrorString(vlError()));
         vlEnd();
-        float o[4];
+        float o[4] = {0};
         assert_true(apt_read_floats(path, o, 4));
         for (int k = 0; k < 4; k++)
             if (fabsf(o[k] - c->o[k]) > 1e-6f)
