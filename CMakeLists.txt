@@ -26,6 +26,11 @@ endif()
 # (DVR 512^2 6% and MIP 8% faster than at -O2, the same bytes: no option
 # here lets floating point change)
 add_compile_options($<$<CONFIG:RelWithDebInfo,Release>:-O3>)
+# no multiply and add fused into one rounding, whatever the target (gcc's
+# ISO C mode already says so; clang's default would fuse where -march
+# gives FMA): the fast path's AVX2 shading gives the scalar loops' bits,
+# and the evaluator's diagonal products the full ones' (eval.c), only so
+add_compile_options(-ffp-contract=off)
 
 set(VLIB_WARNINGS -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
 if(VLIB_WERROR)
@@ -159,10 +164,6 @@ target_include_directories(vlib_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(vlib_objects PRIVATE _POSIX_C_SOURCE=200809L)
-# the fast path's AVX2 shading gives the scalar loops' bits only if neither
-# fuses a multiply and an add (-march with FMA would let the compiler)
-set_source_files_properties(src/render/fast.c src/render/fast_simd.c PROPERTIES
-  COMPILE_OPTIONS -ffp-contract=off)
 if(VLIB_HAVE_STB)
   target_compile_definitions(vlib_objects PRIVATE VLIB_HAVE_STB=1)
   target_include_directories(vlib_objects PRIVATE ${STB_INCLUDE_DIRS})

@@ -8,8 +8,8 @@
  *   camera   API.md semantics 8 as render/camera.c: perspective, distance
  *            1, the window 2 tan 22.5 deg square, rays from the eye through
  *            (x + (i + 1/2)/2, y + (j + 1/2)/2), i, j < 2
- *   rays     clipped to the object's box as render/clip.c (a slab test in
- *            object space), samples at t0 + (k + 1/2), unit steps
+ *   rays     clipped to the object's box as render/clip.c (slabs in world
+ *            and in object space), samples at t0 + (k + 1/2), unit steps
  *   sample   F = parabola at the object-space point; O = lookup(F); where
  *            O > 0: the normal by central differences of F one world unit
  *            either side (0 outside the object), KS = lookup(F), the stone
@@ -137,10 +137,13 @@ static void trace(double px, double py, float rgb[3], float *alpha)
     double t0 = 0, t1 = INFINITY;
     rgb[0] = rgb[1] = rgb[2] = 0;
     *alpha = 0;
+    if (!slab(eye, d, zero, fig83_box, &t0, &t1))
+        return;
     for (int i = 0; i < 3; i++) {
         oo[i] = inv[i] * eye[i];
         od[i] = inv[i] * d[i];
     }
+    t0 = 0, t1 = INFINITY;
     if (!slab(oo, od, zero, one, &t0, &t1))
         return;
     for (long k = 0;; k++) {

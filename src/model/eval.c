@@ -140,11 +140,13 @@ static inline __attribute__((always_inline)) int locate(vlp_sample *s, const vls
      * 2442M instructions against 2225M); for an object that is only
      * scaled and moved, its diagonal: the same bits for a finite x, and
      * for another the sample is empty either way (a coordinate that is
-     * not finite fails the region test).  5% of Figure 8.3's time. */
+     * not finite fails the region test, which a raw sample, a point an
+     * STF gave, does not take: it takes the full product).  5% of Figure
+     * 8.3's time. */
     const double(*m)[4] = o->inv.m;
     const double x0 = x[0], x1 = x[1], x2 = x[2];
     double q0, q1, q2;
-    if (o->inv_diag) {
+    if (o->inv_diag && !raw) {
         q0 = m[0][0] * x0 + m[0][3];
         q1 = m[1][1] * x1 + m[1][3];
         q2 = m[2][2] * x2 + m[2][3];

@@ -158,13 +158,36 @@ static void add_gap(vlp_fast *f, double lo, double hi)
 /* The values v at which the opacity node is <= 0, as closed intervals in
  * ascending order, and whether it is non-decreasing in v; n_gap -1 when
  * the node is not a constant, v, or one transfer function of v. */
+/* Whether each gap's ends are transparent.  An end where a ramp crosses
+ * 0 is that crossing rounded, and the values beside it may still have an
+ * opacity of 1e-16 (the ramp's own rounding): such an end is moved
+ * inwards, an ulp at a time, to the first transparent value, which makes
+ * every value between the ends transparent, a ramp being monotone in
+ * floating point too.  A gap whose end that does not find within
+ * VLP_FAST_SNAP ulps is dropped (fewer gaps only mean more samples
+ * tested exactly). */
+#define VLP_FAST_SNAP 64
 static void gap_ends(vlp_fast *f)
 {
-    for (int g = 0; g < f->n_gap; g++)
+    int kept = 0;
+    for (int g = 0; g < f->n_gap; g++) {
+        double end[2] = {f->gap_lo[g], f->gap_hi[g]};
+        int ok = 1;
         for (int e = 0; e < 2; e++) {
-            double x = e ? f->gap_hi[g] : f->gap_lo[g];
-            f->gap_closed[g][e] = isfinite(x) && !(vlp_fast_node(f, f->field[0], x) > 0);
+            double x = end[e], in = e ? -INFINITY : INFINITY;
+            for (int s = 0; s < VLP_FAST_SNAP && isfinite(x) && vlp_fast_node(f, f->field[0], x) > 0; s++)
+                x = nextafter(x, in);
+            f->gap_closed[kept][e] = isfinite(x) && !(vlp_fast_node(f, f->field[0], x) > 0);
+            ok &= !isfinite(x) || f->gap_closed[kept][e];
+            end[e] = x;
         }
+        if (!ok || !(end[0] <= end[1]))
+            continue;
+        f->gap_lo[kept] = end[0];
+        f->gap_hi[kept] = end[1];
+        kept++;
+    }
+    f->n_gap = kept;
 }
 
 static void opacity_gaps(vlp_fast *f)

@@ -1,23 +1,27 @@
 /*
- * clip.c - a ray against an object: the exact interval in object space,
- * where the region [dlo, dhi] is a box even when the object is rotated.
- * An affine map keeps the ray parameter, so t is the same world distance
- * in both spaces.  Every ray of a render passes here: one division per
- * axis.  A slab test on the world box first would reject no ray the
- * object-space test keeps, and costs more than taking the ray to object
- * space (2% of the canonical renders' time).
+ * clip.c - a ray against an object: the slab test on the world box (a
+ * quick rejection), then the exact interval in object space, where the
+ * region [dlo, dhi] is a box even when the object is rotated (its world
+ * box is then loose).  An affine map keeps the ray parameter, so t is the
+ * same world distance in both spaces.  Every ray of a render passes here:
+ * one division per axis and space, made once a frame for an orthographic
+ * view's rays (vlr_clip_view).  The world test is not redundant: its box
+ * is rounded, so for a ray within an ulp of a face the two tests can
+ * disagree, and the world test's answer is the one the images have.
  */
 #include <math.h>
 
 #include "render/trace.h"
 
-/* The object-space form of direction d: od and the inverses slab takes. */
+/* Direction d as the slabs take it: its inverses, and in object space. */
 static void dir_make(const vls_object *o, const double d[3], vlr_dir *v)
 {
     vl_v3_copy(v->d, d);
     vl_mat_dir(v->od, &o->inv, d);
-    for (int k = 0; k < 3; k++)
+    for (int k = 0; k < 3; k++) {
+        v->dinv[k] = 1 / d[k];
         v->inv[k] = 1 / v->od[k];
+    }
     v->set = 1;
 }
 
@@ -75,7 +79,11 @@ static int clip_dir(const vls_object *o, const vlr_ray *r, const vlr_dir *v, dou
     if (!vl_v3_finite(r->d) || !vl_v3_finite(r->o) || (r->d[0] == 0 && r->d[1] == 0 && r->d[2] == 0))
         return 0;
     double a = 0, b = r->tmax, oo[3];
+    if (!slab(r->o, r->d, v->dinv, o->lo, o->hi, &a, &b, NULL, NULL))
+        return 0;
     vl_mat_point(oo, &o->inv, r->o);
+    a = 0;
+    b = r->tmax;
     if (!slab(oo, v->od, v->inv, o->dlo, o->dhi, &a, &b, fin, fout) || !isfinite(b))
         return 0;                       /* no end: nothing a march could finish */
     *t0 = a;

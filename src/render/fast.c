@@ -39,22 +39,31 @@
  *   2. Cells (DVR).  In a block that is not transparent, a sample whose
  *      cell has all its voxels' values in a transparent gap (model/fast.c's
  *      bits) is not evaluated: its value lies between them.
- *   3. Scan (MIP, fast_simd.c, AVX2, with an opacity that never
- *      decreases as the value grows).  Eight samples are reconstructed at
- *      once in float; only those that may be the pick (not below the
+ *   3. Scans (fast_simd.c, AVX2).  Eight samples are reconstructed at
+ *      once in float.  MIP, with an opacity that never decreases as the
+ *      value grows: only those that may be the pick (not below the
  *      greatest value so far, nor below another of the eight, by more
  *      than the float error; an earlier one, where the opacity has flat
- *      pieces) are evaluated in double.
- * VL_NOFAST=simd leaves out the scan, the SSE2 placing and the shading in
+ *      pieces) are evaluated in double.  DVR: only those whose value may
+ *      lie outside the opacity's first transparent gap (by the same
+ *      error) are (5% fewer instructions, 2% faster: nearly only the
+ *      visible samples are then read exactly).
+ *   4. The seed (MIP).  A ray first takes its sample at the depth where
+ *      the thread's previous ray found its pick: a lower bound of its
+ *      maximum from the start, so level 1 skips more (MIP 512^2 11%
+ *      faster).
+ * VL_NOFAST=simd leaves out the scans, the SSE2 placing and the shading in
  * fours, VL_NOFAST=map the view map (tests compare them).
- * (Tried and dropped, as they did not pay here: the same scan for DVR
- * (the cell bits serve better); the gradient from six float
+ * (Tried and dropped, as they did not pay here: the gradient from six float
  * interpolations at once; macro cells of 4 (a longer walk); a byte per
  * cell giving how far all cells around are clear, to leap over clear
  * runs within a block (3% fewer instructions, slower: the table is 8
  * times the bits' size); for MIP, starting each ray from a guess of its
- * pick taken from the ray before, scanning again when it finds nothing
- * above it (no fewer instructions at 90% of the last pick, more above);
+ * maximum's value taken from the ray before, scanning again when it finds
+ * nothing above it (no fewer instructions at 90% of the last pick, more
+ * above: the seed, a sample of the ray itself, needs no second scan);
+ * for MIP, seeds of 3, 5 or 9 samples around the last pick's depth (4 to
+ * 18% slower than one);
  * for MIP, listing a ray's blocks and scanning them from the highest
  * bound down (the scans halve, the walk without the level leaps costs
  * more than they save); the gradient of inner cells by six AVX2 gathers
@@ -154,8 +163,8 @@ static void dvr_gap(vlr_fast *fa, int dvr)
     fa->simd_dvr = 0;
     if (pf->n_gap <= 0)
         return;
-    fa->glo = pf->gap_closed[0][0] ? pf->gap_lo[0] : nextafter(pf->gap_lo[0], INFINITY);
-    fa->ghi = pf->gap_closed[0][1] ? pf->gap_hi[0] : nextafter(pf->gap_hi[0], -INFINITY);
+    fa->glo = pf->gap_lo[0];   /* transparent, or infinite (model/fast.c's gap_ends) */
+    fa->ghi = pf->gap_hi[0];
     /* the scan's bounds: a float value beyond lo and below hi is within
      * delta of a value strictly inside the gap (floats rounded inwards) */
     double lo = pf->gap_lo[0] + fa->delta, hi = pf->gap_hi[0] - fa->delta;

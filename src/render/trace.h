@@ -24,11 +24,11 @@
 
 struct vlr_fast;
 
-/* A ray direction d in an object's space, as vlr_clip takes it: od = M^-1 d
- * and 1 / od per axis (`set` 0: not made). */
+/* A ray direction d as vlr_clip takes it: 1 / d per axis, od = M^-1 d in
+ * an object's space and 1 / od (`set` 0: not made). */
 typedef struct vlr_dir {
     int set;
-    double d[3], od[3], inv[3];
+    double d[3], dinv[3], od[3], inv[3];
 } vlr_dir;
 
 /* A top-level object as the renderer sees it. */
@@ -131,8 +131,8 @@ void vlr_camera_footprint(const vlr_cam *cam, const double lo[3], const double h
 /* ---- clipping (clip.c) -------------------------------------------------------- */
 
 /* The part [*t0, *t1] of ray r (t in [0, r->tmax]) inside object o's
- * sampled region: the object-space region [dlo, dhi], through the
- * inverse matrix.
+ * sampled region: a slab test against the world box, then exactly
+ * against the object-space region [dlo, dhi] through the inverse matrix.
  * *fin and *fout name the faces the ray enters and leaves by (axis + 3
  * for the upper face), -1 when the interval starts at the origin or ends
  * at tmax.  Returns 0 when the ray misses. */

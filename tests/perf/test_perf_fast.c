@@ -556,6 +556,54 @@ static int setup(void **state)
     return 0;
 }
 
+/* The opacity's transparent gaps (model/fast.c): every value between a
+ * gap's ends is transparent, near the ends too.  A ramp whose crossing of
+ * 0 rounds to a value of opacity 1e-16, and the values an ulp or two below
+ * it likewise, must have its end moved to the first transparent one. */
+static void test_gap_ends(void **state)
+{
+    (void)state;
+    static const double ramps[][4] = {
+        {-0.6428877108847864, -0.6506209119397343, 0.744957655170436, 0.5417823409727544},
+        {0.1, 0.3, 0.7, -0.2},                     /* falling: the gap is above */
+        {-1, -0.1, 1, 0.3}, {25, 0, 120, 0.8},
+    };
+    unsigned char u[8] = {0, 50, 100, 150, 200, 250, 30, 90};
+    assert_true(rt_write_vlb(vlt_path("gaps.vlb"), 2, 2, 2, u));
+    for (size_t r = 0; r < sizeof ramps / sizeof ramps[0]; r++) {
+        vlInit();
+        vlScene();
+        vlMapping(1, VL_RAMP, 1, 2, (vlfloat *)ramps[r]);
+        vlLoad(1, (vlstring)vlt_path("gaps.vlb"));
+        vlObject();
+        vlDataset(VL_F, 1, VL_TRUE);
+        vlMap(VL_O, VL_F, 1, 1);
+        vlEnd();
+        assert_vlerror(ERR_OK);
+        const vlp_fast *f = vla_g.scene->objects[0]->an->fast;
+        assert_non_null(f);
+        assert_true(f->n_gap >= 1);
+        for (int g = 0; g < f->n_gap; g++) {
+            double lo = f->gap_lo[g], hi = f->gap_hi[g];
+            assert_true(lo <= hi);
+            for (int e = 0; e < 2; e++) {
+                double x = e ? hi : lo, in = e ? -INFINITY : INFINITY;
+                if (!isfinite(x))
+                    continue;
+                assert_true(f->gap_closed[g][e]);
+                for (int s = 0; s < 16 && x >= lo && x <= hi; s++, x = nextafter(x, in))
+                    if (vlp_fast_node(f, f->field[0], x) > 0)
+                        fail_msg("ramp %zu, gap %d: opacity %g at %.17g", r, g,
+                                 vlp_fast_node(f, f->field[0], x), x);
+            }
+            for (int s = 1; s < 100 && isfinite(lo) && isfinite(hi); s++)
+                assert_false(vlp_fast_node(f, f->field[0], lo + (hi - lo) * s / 100) > 0);
+        }
+        vlEnd();
+        vlEnd();
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -563,6 +611,7 @@ int main(void)
         cmocka_unit_test(test_dvr_unlit), cmocka_unit_test(test_dvr_lean),
         cmocka_unit_test(test_mip),
         cmocka_unit_test(test_threads),   cmocka_unit_test(test_clear_cells),
+        cmocka_unit_test(test_gap_ends),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -20,6 +20,7 @@
  * The render threads are the default count, so worker threads' memory
  * counts too.  glibc's per-thread caches are off (main).
  */
+#include <errno.h>
 #include <malloc.h>
 #include <math.h>
 #include <stdio.h>
@@ -256,10 +257,13 @@ int main(int argc, char **argv)
     (void)argc;
     const char *t = getenv("GLIBC_TUNABLES");
     if (!SOAK_ASAN && (!t || !strstr(t, NO_TCACHE))) {
-        setenv("GLIBC_TUNABLES", NO_TCACHE, 1);
+        char all[1024];   /* the tunables already set, and this one */
+        snprintf(all, sizeof all, "%s%s" NO_TCACHE, t ? t : "", t && *t ? ":" : "");
+        setenv("GLIBC_TUNABLES", all, 1);
         execv("/proc/self/exe", argv);
-        perror("test_soak: cannot start again without the thread caches");
-        return 1;
+        /* no /proc: run as we are, the bounds then hold on a quiet machine */
+        print_message("test_soak: cannot start again without the thread caches (%s)\n",
+                      strerror(errno));
     }
     const struct CMUnitTest tests[] = {cmocka_unit_test(test_soak), cmocka_unit_test(test_soak_detects_a_leak)};
     return cmocka_run_group_tests(tests, NULL, NULL);
