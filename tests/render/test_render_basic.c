@@ -2,7 +2,8 @@
  * test_render_basic.c - the renderer against direct computations: the
  * background, orthographic MIP and DVR of a volume against the same
  * projection computed from its voxels, Beer-Lambert through a constant
- * slab, vlWindow, super-sampling, and a failed image write.
+ * slab, vlWindow, super-sampling, a failed image write, and a ray that
+ * passes an object's face by a rounding.
  *
  * The axis-aligned views put pixel (i, j) of an X x Y image on voxel
  * column (i, Y-1-j) (row 0 at the top, API.md semantics 8): the window is
@@ -38,6 +39,39 @@ static void test_empty_background(void **state)
             assert_int_equal(p[1], rt_q(0.4));
             assert_int_equal(p[2], rt_q(0.6));
         }
+    rt_free(&im);
+}
+
+/* ---- a ray past an object's face by a rounding misses it --------------------- */
+
+/* The box x = -2.45 + [0, 2] ends at -0.45000000000000018 in doubles, and
+ * the rays of column 0 run at x = -0.45, past it: the world box test
+ * (render/clip.c) says so, where the object-space region, with its
+ * margin, would let them in.  Column 1 and the rest miss by far. */
+static void test_past_face_misses(void **state)
+{
+    (void)state;
+    const char *out = vlt_path("face.ppm");
+    vlInit();
+    vlScene();
+    rt_ortho(0, 0, 0, 0, 0, 1, 1);
+    vlImage((vlstring)out, 1., 10, 10);
+    vlAmbient(1, 1, 1, 1);
+    vlObject();
+    vlSet(VL_O, .5);
+    vlSet(VL_R | VL_G | VL_B | VL_KA, 1);
+    vlScale(2, 2, 2);
+    vlTranslate(-2.45, -1, -1);
+    vlEnd();
+    vlEnd();
+    assert_vlerror(ERR_OK);
+    vlEnd();
+    assert_true(-2.45 + 2 < -0.45);   /* the premise: the face lies below -0.45 */
+    rt_img im;
+    RT_READ(out, &im);
+    for (int y = 0; y < im.h; y++)
+        for (int x = 0; x < im.w; x++)
+            assert_int_equal(rt_at(&im, x, y)[0], 0);
     rt_free(&im);
 }
 
@@ -280,6 +314,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_empty_background),
+        cmocka_unit_test(test_past_face_misses),
         cmocka_unit_test(test_mip_equals_column_maximum),
         cmocka_unit_test(test_dvr_equals_compositing),
         cmocka_unit_test(test_beer_lambert),
