@@ -155,16 +155,13 @@ static void add_gap(vlp_fast *f, double lo, double hi)
     f->n_gap = n + 1;
 }
 
-/* The values v at which the opacity node is <= 0, as closed intervals in
- * ascending order, and whether it is non-decreasing in v; n_gap -1 when
- * the node is not a constant, v, or one transfer function of v. */
 /* Whether each gap's ends are transparent.  An end where a ramp crosses
  * 0 is that crossing rounded, and the values beside it may still have an
  * opacity of 1e-16 (the ramp's own rounding): such an end is moved
  * inwards, an ulp at a time, to the first transparent value, which makes
  * every value between the ends transparent, a ramp being monotone in
- * floating point too.  A gap whose end that does not find within
- * VLP_FAST_SNAP ulps is dropped (fewer gaps only mean more samples
+ * floating point too.  A gap whose end finds no transparent value
+ * within VLP_FAST_SNAP ulps is dropped (fewer gaps only mean more samples
  * tested exactly). */
 #define VLP_FAST_SNAP 64
 static void gap_ends(vlp_fast *f)
@@ -190,6 +187,9 @@ static void gap_ends(vlp_fast *f)
     f->n_gap = kept;
 }
 
+/* The values v at which the opacity node is <= 0, as closed intervals in
+ * ascending order, and whether it is non-decreasing in v; n_gap -1 when
+ * the node is not a constant, v, or one transfer function of v. */
 static void opacity_gaps(vlp_fast *f)
 {
     const vlp_fnode *o = &f->nodes[f->field[0]];

@@ -228,10 +228,6 @@ static void local_object(vls_object *o)
     vl_mat_box(o->lo, o->hi, &o->m, o->dlo, o->dhi);
 }
 
-/* Top-down pass, after local_object: `outer` is the product of the
- * ancestors' transforms; o gets its world matrix, inverse and world box,
- * then its children theirs (their boxes are still the local ones when o's
- * matrix is made).  0 when a matrix is singular. */
 int vls_diag_only(const vl_mat4 *m)
 {
     for (int i = 0; i < 3; i++) {
@@ -244,6 +240,10 @@ int vls_diag_only(const vl_mat4 *m)
     return 1;
 }
 
+/* Top-down pass, after local_object: `outer` is the product of the
+ * ancestors' transforms; o gets its world matrix, inverse and world box,
+ * then its children theirs (their boxes are still the local ones when o's
+ * matrix is made).  0 when a matrix is singular. */
 static int place_object(vls_object *o, const vl_mat4 *outer)
 {
     object_matrix(o, outer);
