@@ -100,9 +100,8 @@ int vlr_clip(const vls_object *o, const vlr_ray *r, double *t0, double *t1, int 
 
 int vlr_clip_obj(const vlr_obj *ob, const vlr_ray *r, double *t0, double *t1, int *fin, int *fout)
 {
-    const vlr_dir *v = &ob->view;
-    if (v->set && v->d[0] == r->d[0] && v->d[1] == r->d[1] && v->d[2] == r->d[2])
-        return clip_dir(ob->o, r, v, t0, t1, fin, fout);
+    if (vlr_view_ray(ob, r))
+        return clip_dir(ob->o, r, &ob->view, t0, t1, fin, fout);
     return vlr_clip(ob->o, r, t0, t1, fin, fout);
 }
 

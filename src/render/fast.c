@@ -436,9 +436,7 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     vlr_vmap *vm = vl_calloc(1, sizeof *vm);
     if (!vm)
         return;
-    double xd[3];
-    vl_v3_copy(vm->d, c->cam.d);
-    ray_step(ob, vm->d, xd);
+    const double *xd = fa->view_xd;
     int m = 0;
     for (int a = 1; a < 3; a++)
         m = fabs(xd[a]) > fabs(xd[m]) ? a : m;
@@ -495,20 +493,6 @@ void vlr_fast_free(vlr_obj *ob)
 
 /* ---- one ray ---------------------------------------------------------------- */
 
-/* Whether a and b are the same vector (a zero's sign aside: it changes
- * no step nor ratio the map uses, the step being made from it alone). */
-static inline int same3(const double a[3], const double b[3])
-{
-    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
-}
-
-/* Whether r is a ray of the orthographic view (vlr_fast_view made its
- * terms). */
-static inline int view_ray(const vlr_obj *ob, const vlr_ray *r)
-{
-    return ob->view.set && same3(r->d, ob->view.d);
-}
-
 /* The line of ray r's samples in [t0, t1]; 0 when there are none. */
 static int fray_init(fray *fr, const vlr_obj *ob, const vlr_ray *r, double t0, double t1)
 {
@@ -526,7 +510,7 @@ static int fray_init(fray *fr, const vlr_obj *ob, const vlr_ray *r, double t0, d
     const vlr_fast *fa = ob->fast;
     vl_v3_madd(p, r->o, r->d, t0 + 0.5 * s);
     to_voxels(fa, p, fr->xs);
-    if (view_ray(ob, r)) {   /* the view's: made once a frame */
+    if (vlr_view_ray(ob, r)) {   /* the view's: made once a frame */
         vl_v3_copy(fr->xd, fa->view_xd);
         vl_v3_copy(fr->inv, fa->view_inv);
         return 1;
@@ -584,13 +568,13 @@ int vlr_fast_block_misses(const vlr_ctx *c, const vlr_obj *ob, double x0, double
                        v0 > 0 ? (int)v0 : 0, v1 < vm->gv - 1 ? (int)v1 : vm->gv - 1);
 }
 
-/* Leave out of ray fr (along d) the samples the view map says lie in
+/* Leave out of ray fr (ray r's) the samples the view map says lie in
  * empty units: the first left in *k, fr->n past the last; 0 when none is. */
-static int fray_narrow(const vlr_fast *fa, const double d[3], fray *fr, long *k)
+static int fray_narrow(const vlr_obj *ob, const vlr_ray *r, fray *fr, long *k)
 {
-    const vlr_vmap *vm = fa->vmap;
+    const vlr_vmap *vm = ob->fast->vmap;
     *k = 0;
-    if (!vm || !same3(vm->d, d))
+    if (!vm || !vlr_view_ray(ob, r))
         return 1;   /* not a ray of the view */
     ptrdiff_t c = vmap_cell(vm, fr->xs);
     if (c < 0)
@@ -911,7 +895,7 @@ static const fshade *fshade_init(const vlr_ctx *c, const vlr_obj *ob, const vlr_
                                  fshade *own)
 {
     const vlr_fast *fa = ob->fast;
-    if (view_ray(ob, r))
+    if (vlr_view_ray(ob, r))
         return &fa->view;
     fshade_make(c, ob, r->d, own);
     return own;
@@ -1174,7 +1158,7 @@ void vlr_fast_dvr(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double 
     const vlp_fast *f = ob->fast->pf;
     fray fr;
     long k;
-    if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(ob->fast, r->d, &fr, &k))
+    if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(ob, r, &fr, &k))
         return;
     fdvr p = {.c = c, .ob = ob, .r = r, .fr = &fr, .t0 = t0, .shadow = shadow, .rgb = rgb,
               .acc = *a};
@@ -1301,7 +1285,7 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
     fmip m = {0, 0, fa->vstart, -1};
     double fv[VLS_NFIELDS];
     long k;
-    if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(fa, r->d, &fr, &k))
+    if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(ob, r, &fr, &k))
         return 0;
     /* sample index i lies at depth t0 + (i + 1/2) step: the nearest to pick */
     double ts = (*pick - t0) / ob->step;

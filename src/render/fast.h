@@ -64,8 +64,7 @@ typedef struct vlr_scan {
  * outside it lie in empty units and are skipped, as the walk and the
  * cell test would skip them. */
 typedef struct vlr_vmap {
-    double d[3];                  /* the view's direction, world: its rays' */
-    int m, a, b;
+    int m, a, b;                  /* for the view's rays (vlr_view_ray) */
     double ra, rb;
     double u0, v0, h, inv_h;      /* the grid's first corner, its cells' side (voxels) */
     int gu, gv;

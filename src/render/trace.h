@@ -95,6 +95,15 @@ typedef struct vlr_ray {
     double tmax;               /* INFINITY, or the distance to a point light */
 } vlr_ray;
 
+/* Whether r is a ray of ob's orthographic view, whose terms (ob->view,
+ * and the fast path's) are made once a frame (a zero's sign aside: it
+ * changes none of them that a ray uses). */
+static inline int vlr_view_ray(const vlr_obj *ob, const vlr_ray *r)
+{
+    const double *d = ob->view.d;
+    return ob->view.set && r->d[0] == d[0] && r->d[1] == d[1] && r->d[2] == d[2];
+}
+
 struct vlr_stream;
 
 /* One worker's scratch: a set of per-object streams for each ray level
