@@ -432,7 +432,7 @@ static void mip_scan(path *p, vlr_stream *s)
     double best = 0, tbest = 0;
     s->fast_pick = 0;
     if (ob->fast) {
-        double *pick = &p->w->pick[ob - p->w->c->objs];
+        double *pick = &p->w->pick[ob->index];
         s->fast_pick = vlr_fast_mip(p->w->c, ob, &p->r, s->t0, s->t1, pick, &best, &tbest, s->col);
         s->state = s->fast_pick ? ST_MIP_PICK : ST_DONE;
         s->t = tbest;
@@ -533,12 +533,10 @@ static void march_one(path *p, vlr_stream *s)
     const vlp_line ln = {{p->r.o[0], p->r.o[1], p->r.o[2]}, {p->r.d[0], p->r.d[1], p->r.d[2]},
                          s->t0, s->t1, ob->step};
     while (s->state == ST_SAMPLE) {
-        double x[3];
         vlp_sample smp;
         if (vlp_eval_line(&smp, ob->o, &ln, need, &s->i)) {
             seek(p, s);   /* s->t: the sample's depth */
-            vl_v3_madd(x, p->r.o, p->r.d, s->t);
-            dvr(p, ob, &smp, need, x);
+            dvr(p, ob, &smp, need, smp.x);
             if (p->a >= VLR_OPAQUE)
                 return;
             s->i++;
