@@ -1180,7 +1180,8 @@ typedef struct fmip {
     long ktop;
 } fmip;
 
-/* The scan for voxels of type T: sample by sample, or for a non-decreasing
+/* The scan for voxels of type T: first the seed's sample (at ts steps from
+ * t0, unless ts is NaN), then sample by sample, or for a non-decreasing
  * opacity through the scan, dropping samples below the greatest value so
  * far; each block whose bound cannot beat the maximum is skipped. */
 #define MIP_SCAN(name, T, recon, nn)                                                    \
@@ -1227,9 +1228,12 @@ typedef struct fmip {
             m->ktop = k;                                                                \
         }                                                                               \
     }                                                                                   \
-    static void name(const vlr_fast *fa, const fray *fr, const T *d, long k, fmip *m)   \
+    static void name(const vlr_fast *fa, const fray *fr, const T *d, long k, double ts,  \
+                     fmip *m)                                                           \
     {                                                                                   \
         const vlp_fast *f = fa->pf;                                                     \
+        if (ts == ts)                                                                   \
+            name##_seed(fa, fr, d, k, ts, m);                                           \
         vlr_scan sc;                                                                    \
         int simd = !nn && fa->simd_mip;                                                 \
         if (simd)                                                                       \
@@ -1287,17 +1291,12 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
     long k;
     if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(ob, r, &fr, &k))
         return 0;
-    /* sample index i lies at depth t0 + (i + 1/2) step: the nearest to pick */
+    /* the seed's depth in steps from t0 (sample i at i + 1/2; NaN: none) */
     double ts = (*pick - t0) / ob->step;
-    if (f->u8) {
-        if (ts == ts)
-            (f->nn ? mip_u8_nn_seed : mip_u8_seed)(fa, &fr, f->u8, k, ts, &m);
-        (f->nn ? mip_u8_nn : mip_u8)(fa, &fr, f->u8, k, &m);
-    } else {
-        if (ts == ts)
-            (f->nn ? mip_f32_nn_seed : mip_f32_seed)(fa, &fr, f->f32, k, ts, &m);
-        (f->nn ? mip_f32_nn : mip_f32)(fa, &fr, f->f32, k, &m);
-    }
+    if (f->u8)
+        (f->nn ? mip_u8_nn : mip_u8)(fa, &fr, f->u8, k, ts, &m);
+    else
+        (f->nn ? mip_f32_nn : mip_f32)(fa, &fr, f->f32, k, ts, &m);
     if (m.ktop < 0)
         return 0;
     for (int i = 1; i <= 4; i++)
