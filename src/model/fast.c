@@ -155,14 +155,14 @@ static void add_gap(vlp_fast *f, double lo, double hi)
     f->n_gap = n + 1;
 }
 
-/* Whether each gap's ends are transparent.  An end where a ramp crosses
- * 0 is that crossing rounded, and the values beside it may still have an
- * opacity of 1e-16 (the ramp's own rounding): such an end is moved
- * inwards, an ulp at a time, to the first transparent value, which makes
- * every value between the ends transparent, a ramp being monotone in
- * floating point too.  A gap whose end finds no transparent value
- * within VLP_FAST_SNAP ulps is dropped (fewer gaps only mean more samples
- * tested exactly). */
+/* Each gap's ends made transparent, so that a gap holds its ends.  An end
+ * where a ramp crosses 0 is that crossing rounded, and the values beside
+ * it may still have an opacity of 1e-16 (the ramp's own rounding): such
+ * an end is moved inwards, an ulp at a time, to the first transparent
+ * value, which makes every value between the ends transparent, a ramp
+ * being monotone in floating point too.  A gap whose end finds no
+ * transparent value within VLP_FAST_SNAP ulps is dropped (fewer gaps only
+ * mean more samples tested exactly). */
 #define VLP_FAST_SNAP 64
 static void gap_ends(vlp_fast *f)
 {
@@ -174,8 +174,7 @@ static void gap_ends(vlp_fast *f)
             double x = end[e], in = e ? -INFINITY : INFINITY;
             for (int s = 0; s < VLP_FAST_SNAP && isfinite(x) && vlp_fast_node(f, f->field[0], x) > 0; s++)
                 x = nextafter(x, in);
-            f->gap_closed[kept][e] = isfinite(x) && !(vlp_fast_node(f, f->field[0], x) > 0);
-            ok &= !isfinite(x) || f->gap_closed[kept][e];
+            ok &= !(isfinite(x) && vlp_fast_node(f, f->field[0], x) > 0);
             end[e] = x;
         }
         if (!ok || !(end[0] <= end[1]))
@@ -269,12 +268,11 @@ static int rises(const vlp_fast *f)
 }
 
 /* Whether every value in [lo, hi] is transparent: the range in a gap
- * (touching an end only when that end is transparent). */
+ * (its ends included: gap_ends). */
 static int in_gap(const vlp_fast *f, double lo, double hi)
 {
     for (int g = 0; g < f->n_gap; g++)
-        if ((lo > f->gap_lo[g] || (lo == f->gap_lo[g] && f->gap_closed[g][0])) &&
-            (hi < f->gap_hi[g] || (hi == f->gap_hi[g] && f->gap_closed[g][1])))
+        if (lo >= f->gap_lo[g] && hi <= f->gap_hi[g])
             return 1;
     return 0;
 }

@@ -66,12 +66,12 @@ typedef struct vlp_fast {
     uint8_t *leap;                  /* r > 0: every block within r - 1 of this one is
                                        transparent (r clamped to 255); 0: not transparent */
     int n_gap;                      /* -1: unknown; else closed intervals of v where the */
-    double gap_lo[VLP_FAST_GAPS];   /* opacity is <= 0 (the widest, when there are more) */
+    double gap_lo[VLP_FAST_GAPS];   /* opacity is <= 0, ends included (the widest, when
+                                       there are more) */
     double gap_hi[VLP_FAST_GAPS];
     int mono;                       /* the opacity never decreases as v grows */
     int rises;                      /* mono, and no two of the data's values with an
                                        opacity > 0 have the same one (model/fast.c) */
-    int gap_closed[VLP_FAST_GAPS][2];   /* the gap's ends are transparent too */
     int cdim[3];                    /* cells per axis (n - 1; 1 when n = 1) */
     uint8_t *clear;                 /* bit per cell (x fastest): no sample in the cell is
                                        visible, its voxels' values all lying in a gap;

@@ -590,7 +590,7 @@ static void test_gap_ends(void **state)
                 double x = e ? hi : lo, in = e ? -INFINITY : INFINITY;
                 if (!isfinite(x))
                     continue;
-                assert_true(f->gap_closed[g][e]);
+                assert_false(vlp_fast_node(f, f->field[0], x) > 0);   /* the end is transparent */
                 for (int s = 0; s < 16 && x >= lo && x <= hi; s++, x = nextafter(x, in))
                     if (vlp_fast_node(f, f->field[0], x) > 0)
                         fail_msg("ramp %zu, gap %d: opacity %g at %.17g", r, g,
