@@ -158,16 +158,12 @@ static void scan_setup(vlr_fast *fa)
 static void dvr_gap(vlr_fast *fa, int dvr)
 {
     const vlp_fast *pf = fa->pf;
-    fa->glo = INFINITY;
-    fa->ghi = -INFINITY;
-    fa->simd_dvr = 0;
-    if (pf->n_gap <= 0)
-        return;
-    fa->glo = pf->gap_lo[0];   /* transparent, or infinite (model/fast.c's gap_ends) */
-    fa->ghi = pf->gap_hi[0];
+    int gap = pf->n_gap > 0;   /* its ends are transparent or infinite (model/fast.c) */
+    fa->glo = gap ? pf->gap_lo[0] : INFINITY;   /* none: an empty interval */
+    fa->ghi = gap ? pf->gap_hi[0] : -INFINITY;
     /* the scan's bounds: a float value beyond lo and below hi is within
      * delta of a value strictly inside the gap (floats rounded inwards) */
-    double lo = pf->gap_lo[0] + fa->delta, hi = pf->gap_hi[0] - fa->delta;
+    double lo = fa->glo + fa->delta, hi = fa->ghi - fa->delta;
     float flo = (float)lo, fhi = (float)hi;
     if ((double)flo < lo)
         flo = nextafterf(flo, INFINITY);
