@@ -13,7 +13,12 @@
  * with the filter's weights) from the same voxels, and the other fields;
  * shading is API.md semantics 6 as shade.c computes it, for the cases the
  * fast path takes (no shadows, no reflection).  Arithmetic is in double,
- * as in the general path, so the two agree to rounding.  A lean object's
+ * as in the general path, so the two agree to rounding, but for the two
+ * float paths of fast_simd.c: a lean object's DVR with an opacity of at
+ * most VLR_F8_KNOTS knots, eight samples at once (vlr_dvr8: DVR 512^2
+ * 24% faster than the double scan, exact march and four-wide shading),
+ * and the MIP pick of an opacity that rises (vlr_scan8_max: 5%); their
+ * images are held to the general path's bound of 1/255.  A lean object's
  * samples (constant fields, directional lights; uint8 trilinear data)
  * wait in fours for their colours, which fast_simd.c's vlr_shade4 makes
  * at once with the same operations (the ray's colour adds them up in
@@ -52,8 +57,9 @@
  *      the thread's previous ray found its pick: a lower bound of its
  *      maximum from the start, so level 1 skips more (MIP 512^2 11%
  *      faster).
- * VL_NOFAST=simd leaves out the scans, the SSE2 placing and the shading in
- * fours, VL_NOFAST=map the view map (tests compare them).
+ * VL_NOFAST=simd leaves out the scans, the float paths, the SSE2 placing
+ * and the shading in fours, VL_NOFAST=map the view map (tests compare
+ * them).
  * (Tried and dropped, as they did not pay here: the gradient from six float
  * interpolations at once; macro cells of 4 (a longer walk); a byte per
  * cell giving how far all cells around are clear, to leap over clear
@@ -184,6 +190,47 @@ static int shade4_ok(const vlr_fast *fa)
            ne <= 64 && ne == (int)ne && simd_dims(pf);
 }
 
+/* The float DVR's terms (vlr_dvr8), for a lean object shaded in fours
+ * whose opacity is a transfer function of the value of at most
+ * VLR_F8_KNOTS knots; 0 when it cannot serve the object. */
+static int dvr8_setup(const vlr_obj *ob, vlr_fast *fa)
+{
+    const vlp_fast *pf = fa->pf;
+    const vlp_fnode *on = &pf->nodes[pf->field[0]];
+    if (ob->type != VL_DVR || !fa->shade4 || !fa->scan_ok || on->kind != VLP_FN_MAP ||
+        pf->nodes[on->src].kind != VLP_FN_VALUE || on->map->n > VLR_F8_KNOTS)
+        return 0;
+    const vls_mapping *m = on->map;
+    const double *x = m->x;
+    int n = m->n, k = m->k, j = on->j;
+    vlr_f8 *o = &fa->f8;
+    /* vlp_map_value's pieces */
+    o->nk = n;
+    for (int i = 0; i < n; i++) {
+        double a = m->v[(size_t)i * (size_t)k + (size_t)j];
+        o->kx[i] = (float)x[i];
+        o->ka[i] = (float)a;
+        o->ks[i] = m->type == VL_RAMP && i + 1 < n
+                       ? (float)((m->v[(size_t)(i + 1) * (size_t)k + (size_t)j] - a) / (x[i + 1] - x[i]))
+                       : 0;
+    }
+    o->below = m->type == VL_RAMP ? o->ka[0] : 0;
+    o->above = o->ka[n - 1];
+    o->expo = (float)ob->expo;
+    for (int a = 0; a < 3; a++) {
+        for (int b = 0; b < 3; b++)
+            o->nm[a][b] = (float)fa->nm[a][b];
+        o->c[a] = (float)fa->f[1 + a];
+        o->lo[a] = 1;   /* inner(): the cell and a voxel around it inside */
+        o->hi[a] = fa->n[a] - 3;
+    }
+    o->kd = (float)fa->f[5];
+    o->ksp = (float)fa->f[6];
+    o->ne = fa->f[7] > 0 ? (int)fa->f[7] : 0;   /* whole, <= 64: shade4_ok */
+    o->flip = (ob->toggles & VL_FLIPNORMALS) != 0;
+    return 1;
+}
+
 void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
 {
     const vls_object *o = ob->o;
@@ -226,6 +273,9 @@ void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
     scan_setup(fa);
     dvr_gap(fa, ob->type == VL_DVR);
     fa->shade4 = shade4_ok(fa);
+    fa->dvr8 = dvr8_setup(ob, fa);
+    /* in float, a MIP pick needs values of different opacities (rises) */
+    fa->mip8 = ob->type == VL_MIP && fa->simd_mip && pf->rises;
     ob->fast = fa;
 }
 
@@ -404,6 +454,21 @@ static void fshade_make(const vlr_ctx *c, const vlr_obj *ob, const double d[3], 
         }
 }
 
+/* Shading terms sh in float, for vlr_dvr8, with the lights (made after
+ * the objects' fast paths: render.c). */
+static void f8ray_make(const vlr_ctx *c, const fshade *sh, vlr_f8ray *r)
+{
+    r->n_lights = c->n_lights;
+    for (int i = 0; i < 3; i++) {
+        r->amb[i] = (float)sh->amb[i];
+        for (int l = 0; l < c->n_lights; l++) {
+            r->H[l][i] = (float)sh->H[l][i];
+            r->L[l][i] = (float)c->lights[l].l[i];
+            r->rgb[l][i] = c->lights[l].rgb[i];
+        }
+    }
+}
+
 /* An orthographic view's rays are parallel: which units a ray meets
  * depends on where it crosses a plane only.  The map is made once per
  * render by projecting each unit that is not empty onto that plane (4M
@@ -419,6 +484,8 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     if (!fa || !ob->view.set)
         return;
     fshade_make(c, ob, ob->view.d, &fa->view);
+    if (fa->dvr8)
+        f8ray_make(c, &fa->view, &fa->view8);
     ray_step(ob, ob->view.d, fa->view_xd);
     for (int a = 0; a < 3; a++)
         fa->view_inv[a] = 1 / fa->view_xd[a];
@@ -1005,9 +1072,13 @@ typedef struct fdvr {
     double t0;
     int shadow;
     const fshade *sh;             /* made at the first sample shaded (NULL before) */
-    fshade own;                   /* sh when it is not the view's */
     float *rgb, acc;
     vlr_batch b;                  /* shade4: the samples not yet shaded */
+    const vlr_f8ray *s8;          /* dvr8: sh in float */
+    /* sh and s8 when they are not the view's: the last members, which
+     * the initialiser of a ray's state (vlr_fast_dvr) leaves as they are */
+    fshade own;
+    vlr_f8ray own8;
 } fdvr;
 
 /* Add a sample's colour col of weight kk to the ray's. */
@@ -1066,6 +1137,41 @@ static void scan_ray(const vlr_fast *fa, const fray *fr, vlr_scan *sc)
     }
 }
 
+/* A ray of the float DVR: its shading terms (a shadow ray has none). */
+static void dvr8_ray(fdvr *p)
+{
+    const vlr_fast *fa = p->ob->fast;
+    if (p->shadow)
+        return;
+    p->sh = fshade_init(p->c, p->ob, p->r, &p->own);
+    p->s8 = &fa->view8;
+    if (p->sh != &fa->view) {
+        f8ray_make(p->c, p->sh, &p->own8);
+        p->s8 = &p->own8;
+    }
+}
+
+/* Samples s .. s + valid - 1 of the ray by vlr_dvr8, the colours of those
+ * whose cell lies at the volume's edge from colour_lean; 1 when the ray
+ * is then opaque. */
+static int dvr8_run(fdvr *p, const vlr_scan *sc, long s, int valid)
+{
+    const vlr_fast *fa = p->ob->fast;
+    float kk[8];
+    unsigned edge;
+    int opaque = vlr_dvr8(&fa->f8, p->s8, sc, s, valid, p->rgb, &p->acc, kk, &edge);
+    for (; edge; edge &= edge - 1) {
+        int j = __builtin_ctz(edge);
+        fsample fs;
+        float col[3];
+        place(fa, p->fr, s + j, 0, &fs);
+        read_at(fa, &fs);
+        colour_lean(p->c, p->ob, p->sh, &fs, col);
+        add_colour(p, kk[j], col);
+    }
+    return opaque;
+}
+
 /* Whether the sample placed at fs lies in a cell whose voxels' values
  * are all in a transparent gap (model/fast.c's bits): then it is not
  * visible. */
@@ -1114,9 +1220,11 @@ static inline int cell_clear(const vlp_fast *f, const fsample *fs)
         const vlp_fast *f = fa->pf;                                                     \
         const fray *fr = p->fr;                                                         \
         vlr_scan sc;                                                                    \
-        int simd = !nn && fa->simd_dvr;                                                 \
-        if (simd)                                                                       \
+        int f8 = !nn && fa->dvr8, simd = !nn && fa->simd_dvr && !f8;                    \
+        if (simd || f8)                                                                 \
             scan_ray(fa, fr, &sc);                                                      \
+        if (f8)                                                                         \
+            dvr8_ray(p);                                                                \
         long done = k;   /* the scan has taken the samples before it */                 \
         fwalk w;                                                                        \
         walk_init(&w, fa, fr, k);                                                       \
@@ -1127,6 +1235,12 @@ static inline int cell_clear(const vlp_fast *f, const fsample *fs)
             long end = walk_end(&w, fr, k);                                             \
             /* eight samples a scan, in order, across the block's end too \
              * (as MIP's): a sample it drops is transparent */                  \
+            for (long s = k > done ? k : done; f8 && !leap && s < end; s = done) {      \
+                int valid = fr->n - s < 8 ? (int)(fr->n - s) : 8;                       \
+                if (dvr8_run(p, &sc, s, valid))                                         \
+                    return;                                                             \
+                done = s + valid;                                                       \
+            }                                                                           \
             for (long s = k > done ? k : done; simd && !leap && s < end; s = done) {    \
                 int valid = fr->n - s < 8 ? (int)(fr->n - s) : 8;                       \
                 for (unsigned u = vlr_scan8_out(&sc, s, valid, fa->slo, fa->shi); u; u &= u - 1) \
@@ -1134,7 +1248,7 @@ static inline int cell_clear(const vlp_fast *f, const fsample *fs)
                         return;                                                         \
                 done = s + valid;                                                       \
             }                                                                           \
-            for (; !simd && !leap && k < end; k++)                                      \
+            for (; !simd && !f8 && !leap && k < end; k++)                               \
                 if (name##_at(p, d, k))                                                 \
                     return;                                                             \
             k = end;                                                                    \
@@ -1156,8 +1270,10 @@ void vlr_fast_dvr(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double 
     long k;
     if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(ob, r, &fr, &k))
         return;
-    fdvr p = {.c = c, .ob = ob, .r = r, .fr = &fr, .t0 = t0, .shadow = shadow, .rgb = rgb,
-              .acc = *a};
+    fdvr p;   /* own and own8 are made where they are used: not zeroed for each ray */
+    memset(&p, 0, offsetof(fdvr, own));
+    p.c = c, p.ob = ob, p.r = r, p.fr = &fr, p.t0 = t0, p.shadow = shadow, p.rgb = rgb;
+    p.acc = *a;
     if (f->u8)
         (f->nn ? dvr_u8_nn : dvr_u8)(&p, f->u8, k);
     else
@@ -1174,6 +1290,7 @@ void vlr_fast_dvr(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double 
 typedef struct fmip {
     double top, vtop, seen;
     long ktop;
+    float fv;                     /* mip8: the pick's float value */
 } fmip;
 
 /* The scan for voxels of type T: first the seed's sample (at ts steps from
@@ -1204,6 +1321,11 @@ typedef struct fmip {
         double v = name##_value(fa, fr, d, (long)ks), o = opacity_at(fa->pf, v);        \
         if (!(o > 0))                                                                   \
             return;                                                                     \
+        if (fa->mip8) {   /* below the seed's float value, whose error is < delta */   \
+            m->fv = (float)(v - 2 * fa->delta);                                         \
+            m->top = opacity_at(fa->pf, m->fv);                                         \
+            return;                                                                     \
+        }                                                                               \
         m->top = nextafter(o, 0);                                                       \
         if (fa->pf->rises && v > m->seen)                                               \
             m->seen = v;                                                                \
@@ -1231,8 +1353,8 @@ typedef struct fmip {
         if (ts == ts)                                                                   \
             name##_seed(fa, fr, d, k, ts, m);                                           \
         vlr_scan sc;                                                                    \
-        int simd = !nn && fa->simd_mip;                                                 \
-        if (simd)                                                                       \
+        int f8 = !nn && fa->mip8, simd = !nn && fa->simd_mip && !f8;                    \
+        if (simd || f8)                                                                 \
             scan_ray(fa, fr, &sc);                                                      \
         fwalk w;                                                                        \
         int level = 0;   /* the highest level the maximum has reached: lthr rises \
@@ -1255,6 +1377,14 @@ typedef struct fmip {
              * block's end too: a sample of a block the walk would skip \
              * cannot be the pick, so evaluating it changes nothing, and one \
              * the next block scans is not scanned twice */                   \
+            for (long s = k > done ? k : done; f8 && s < end && m->top < bmax; s = done) { \
+                int valid = fr->n - s < 8 ? (int)(fr->n - s) : 8, j;                    \
+                if ((j = vlr_scan8_max(&sc, s, valid, m->fv, &m->fv)) >= 0) {            \
+                    m->ktop = s + j;                                                    \
+                    m->top = opacity_at(f, m->fv);                                      \
+                }                                                                       \
+                done = s + valid;                                                       \
+            }                                                                           \
             for (long s = k > done ? k : done; simd && s < end && m->top < bmax; s = done) { \
                 int valid = fr->n - s < 8 ? (int)(fr->n - s) : 8;                       \
                 unsigned u = vlr_scan8_min(&sc, s, valid, (float)(m->seen - fa->delta),  \
@@ -1263,10 +1393,16 @@ typedef struct fmip {
                     name##_one(fa, fr, d, s + __builtin_ctz(u), 1, m);                  \
                 done = s + valid;                                                       \
             }                                                                           \
-            for (; !simd && k < end && m->top < bmax; k++)                              \
+            for (; !simd && !f8 && k < end && m->top < bmax; k++)                       \
                 name##_one(fa, fr, d, k, 0, m);                                         \
             k = end;                                                                    \
             walk_step(&w, f);                                                           \
+        }                                                                               \
+        if (f8 && m->ktop >= 0) {   /* the pick's own value, opacity and colour */     \
+            m->vtop = name##_value(fa, fr, d, m->ktop);                                 \
+            m->top = opacity_at(f, m->vtop);                                            \
+            if (!(m->top > 0))                                                          \
+                m->ktop = -1;                                                           \
         }                                                                               \
     }
 
@@ -1282,7 +1418,7 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
     const vlr_fast *fa = ob->fast;
     const vlp_fast *f = fa->pf;
     fray fr;
-    fmip m = {0, 0, fa->vstart, -1};
+    fmip m = {0, 0, fa->vstart, -1, -INFINITY};
     double fv[VLS_NFIELDS];
     long k;
     if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(ob, r, &fr, &k))

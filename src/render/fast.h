@@ -1,8 +1,9 @@
 /*
  * fast.h - what the two files of the fast path share (fast.c: the loops;
  * fast_simd.c: the AVX2 scan that finds, eight MIP samples at a time, the
- * samples worth evaluating exactly, and the AVX2 shading of four DVR
- * samples at once).
+ * samples worth evaluating exactly, the AVX2 shading of four DVR
+ * samples at once, and the float paths: DVR of eight samples at once,
+ * MIP picks).
  *
  * The scan works in float and is only a filter: it drops a sample only
  * when its float value lies below the greatest value so far, or below
@@ -11,6 +12,8 @@
  * fast.c), so every sample it keeps is then evaluated in double exactly
  * as before.  It runs on trilinear data of at most VLR_SIMD_DIM voxels
  * per axis (float positions are exact enough there for delta to hold).
+ * The float paths (vlr_dvr8, vlr_scan8_max) are not filters: their
+ * results are used as they are, within 1/255 of the double ones.
  */
 #ifndef VLR_FAST_H
 #define VLR_FAST_H
@@ -83,6 +86,33 @@ typedef struct fshade {
     double amb[3];
 } fshade;
 
+/* ---- the float DVR of a lean object (vlr_dvr8) ---- */
+
+#define VLR_F8_KNOTS 8
+
+/* What the float DVR of an object keeps (fast.c makes it once, with its
+ * fast path): the opacity as pieces, from knot i on ka[i] + (v - kx[i])
+ * ks[i] (ks 0 for a lookup table), below the first knot `below`, at and
+ * above the last `above`; and the constant shading terms. */
+typedef struct vlr_f8 {
+    float kx[VLR_F8_KNOTS], ka[VLR_F8_KNOTS], ks[VLR_F8_KNOTS];
+    int nk;
+    float below, above;
+    float expo;                   /* alpha = 1 - (1 - o)^expo */
+    float nm[3][3];               /* fast.c's gradient -> world normal */
+    float c[3], kd, ksp;          /* colour, diffuse and specular coefficients */
+    int ne, flip;                 /* whole exponent; VL_FLIPNORMALS */
+    int lo[3], hi[3];             /* a cell is inner when lo <= its corner <= hi */
+} vlr_f8;
+
+/* A ray's shading terms in float: fshade's ambient term and half
+ * vectors, and the (directional) lights. */
+typedef struct vlr_f8ray {
+    float amb[3];
+    int n_lights;
+    float H[VLR_FAST_LIGHTS][3], L[VLR_FAST_LIGHTS][3], rgb[VLR_FAST_LIGHTS][3];
+} vlr_f8ray;
+
 /* An object's fast path: its program's fast form, and what the view adds
  * to it (vlr_fast_setup, vlr_fast_view). */
 typedef struct vlr_fast {
@@ -109,6 +139,10 @@ typedef struct vlr_fast {
                                      first transparent gap; glo > ghi: none) */
     vlr_scan scan;                /* the scan's object part (the ray part per ray) */
     int shade4;                   /* DVR samples are shaded four at once: vlr_shade4 */
+    int dvr8;                     /* DVR in float, eight samples at once: vlr_dvr8 */
+    int mip8;                     /* MIP picks in float: vlr_scan8_max */
+    vlr_f8 f8;
+    vlr_f8ray view8;              /* the view's rays' shading terms in float */
     vlr_vmap *vmap;               /* NULL: no orthographic view, or no memory for it */
     fshade view;                  /* an orthographic view's rays (ob->view set): their */
     double view_xd[3], view_inv[3];   /* shading terms, sample step and its inverse,
@@ -122,6 +156,11 @@ typedef struct vlr_fast {
  * rises (sc->rises), only an earlier one counts, as an earlier sample of
  * a lower value may have the same opacity and then be the pick. */
 unsigned vlr_scan8_min(const vlr_scan *sc, long k, int valid, float min, float delta);
+
+/* Of the `valid` MIP samples k .. k + valid - 1, in float: the first of
+ * those of the greatest value, when that value is above `above` (its
+ * lane; the value in *vmax), else -1. */
+int vlr_scan8_max(const vlr_scan *sc, long k, int valid, float above, float *vmax);
 
 /* Of the `valid` DVR samples k .. k + valid - 1: bit j clear when sample
  * k + j's float value lies in (lo, hi), so that its value lies in the
@@ -144,6 +183,15 @@ typedef struct vlr_batch {
  * amb: the ray's ambient term; H: each light's half vector (3 doubles). */
 void vlr_shade4(const vlr_ctx *c, const vlr_obj *ob, const double amb[3], const double *H,
                 const vlr_batch *b, float col[4][3]);
+
+/* Samples k .. k + valid - 1 of the ray of scan sc composited front to
+ * back into rgb and *acc, in float: opacity, weight and (with ry, not
+ * NULL) colour, the colour of a sample whose cell lies at the volume's
+ * edge excepted: those samples' bits are set in *edge, with their
+ * weights in kk, for the caller to shade.  1 when the ray is then
+ * opaque (the samples past the one that made it so are left out). */
+int vlr_dvr8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc, long k, int valid,
+             float rgb[3], float *acc, float kk[8], unsigned *edge);
 
 /* Whether this processor runs the scan and the shading (AVX2 and FMA). */
 int vlr_simd_ok(void);

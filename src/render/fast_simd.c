@@ -20,6 +20,14 @@
  * with VL_NOFAST=simd).  Its twelve gathers read, for each sample, the 32
  * voxels of the gradient as rows of four bytes starting a voxel before
  * the cell along x.
+ *
+ * vlr_dvr8 is the same lean DVR in float for eight consecutive samples:
+ * their values and opacities (the transfer function's pieces), their
+ * weights front to back (a prefix product of the transparencies), and
+ * the colours of those in inner cells from the same twelve gathers eight
+ * lanes wide (fused multiply-adds allowed: its results are held to
+ * 1/255, not to the doubles' bits).  vlr_scan8_max gives a MIP ray's
+ * first sample of the greatest float value.
  */
 #include <math.h>
 
@@ -36,19 +44,32 @@ int vlr_simd_ok(void)
     return ok;
 }
 
-/* The values (as stored, trilinear) at eight points p (voxel
- * coordinates), clamped to the voxels as the scalar reconstruction does. */
-__attribute__((target("avx2,fma"))) static __m256 trilinear8(const vlr_scan *sc, const __m256 p[3])
-{
-    __m256i off = _mm256_setzero_si256();
+/* Where eight points p (voxel coordinates) read, clamped to the voxels
+ * as the scalar reconstruction does: per axis the cell i and the upper
+ * corner's weight t, and the cells' first voxels' offsets. */
+typedef struct place8 {
+    __m256i i[3], off;
     __m256 t[3];
+} place8;
+
+__attribute__((target("avx2,fma"))) static void place8_at(const vlr_scan *sc, const __m256 p[3],
+                                                          place8 *pl)
+{
+    pl->off = _mm256_setzero_si256();
     for (int a = 0; a < 3; a++) {
         __m256 x = _mm256_min_ps(p[a], _mm256_set1_ps(sc->hi[a]));
         x = _mm256_max_ps(x, _mm256_setzero_ps());
-        __m256i i = _mm256_min_epi32(_mm256_cvttps_epi32(x), _mm256_set1_epi32(sc->cmax[a]));
-        t[a] = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
-        off = _mm256_add_epi32(off, _mm256_mullo_epi32(i, _mm256_set1_epi32(sc->st[a])));
+        pl->i[a] = _mm256_min_epi32(_mm256_cvttps_epi32(x), _mm256_set1_epi32(sc->cmax[a]));
+        pl->t[a] = _mm256_sub_ps(x, _mm256_cvtepi32_ps(pl->i[a]));
+        pl->off = _mm256_add_epi32(pl->off, _mm256_mullo_epi32(pl->i[a], _mm256_set1_epi32(sc->st[a])));
     }
+}
+
+/* The values (as stored, trilinear) at the eight points placed at pl. */
+__attribute__((target("avx2,fma"))) static __m256 trilinear8(const vlr_scan *sc, const place8 *pl)
+{
+    __m256i off = pl->off;
+    const __m256 *t = pl->t;
     __m256i dy = _mm256_set1_epi32(sc->dn[1]), dz = _mm256_set1_epi32(sc->dn[2]);
     __m256i o10 = _mm256_add_epi32(off, dy), o01 = _mm256_add_epi32(off, dz);
     __m256i o11 = _mm256_add_epi32(o10, dz);
@@ -88,24 +109,31 @@ __attribute__((target("avx2,fma"))) static __m256 trilinear8(const vlr_scan *sc,
     return _mm256_fmadd_ps(_mm256_sub_ps(c1, c0), t[2], c0);
 }
 
-/* x moved up s lanes (lane i gets lane i - s), -inf in the first s. */
-__attribute__((target("avx2,fma"))) static __m256 up(__m256 x, int s)
+/* x moved up s lanes (lane i gets lane i - s), `fill` in the first s. */
+__attribute__((target("avx2,fma"))) static __m256 up(__m256 x, int s, float fill)
 {
     __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), n = _mm256_set1_epi32(s);
     __m256 moved = _mm256_permutevar8x32_ps(
         x, _mm256_max_epi32(_mm256_sub_epi32(lane, n), _mm256_setzero_si256()));
-    return _mm256_blendv_ps(moved, _mm256_set1_ps(-INFINITY),
+    return _mm256_blendv_ps(moved, _mm256_set1_ps(fill),
                             _mm256_castsi256_ps(_mm256_cmpgt_epi32(n, lane)));
 }
 
-/* The values of samples k .. k + 7. */
-__attribute__((target("avx2,fma"))) static __m256 values(const vlr_scan *sc, long k)
+/* The values of samples k .. k + 7, placed at pl. */
+__attribute__((target("avx2,fma"))) static __m256 values_at(const vlr_scan *sc, long k, place8 *pl)
 {
     __m256 kv = _mm256_add_ps(_mm256_set1_ps((float)k), _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7));
     __m256 p[3];
     for (int a = 0; a < 3; a++)
         p[a] = _mm256_fmadd_ps(kv, _mm256_set1_ps(sc->xd[a]), _mm256_set1_ps(sc->xs[a]));
-    return _mm256_fmadd_ps(trilinear8(sc, p), _mm256_set1_ps(sc->vb), _mm256_set1_ps(sc->va));
+    place8_at(sc, p, pl);
+    return _mm256_fmadd_ps(trilinear8(sc, pl), _mm256_set1_ps(sc->vb), _mm256_set1_ps(sc->va));
+}
+
+__attribute__((target("avx2,fma"))) static __m256 values(const vlr_scan *sc, long k)
+{
+    place8 pl;
+    return values_at(sc, k, &pl);
 }
 
 __attribute__((target("avx2,fma"))) unsigned vlr_scan8_min(const vlr_scan *sc, long k, int valid,
@@ -130,12 +158,30 @@ __attribute__((target("avx2,fma"))) unsigned vlr_scan8_min(const vlr_scan *sc, l
         m = _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
         m = _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
     } else {
-        m = up(v, 1);
+        m = up(v, 1, -INFINITY);
         for (int s = 1; s <= 4; s *= 2)
-            m = _mm256_max_ps(m, up(m, s));
+            m = _mm256_max_ps(m, up(m, s, -INFINITY));
     }
     __m256 thr = _mm256_max_ps(_mm256_sub_ps(m, _mm256_set1_ps(2 * delta)), _mm256_set1_ps(min));
     return (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(v, thr, _CMP_GE_OQ));
+}
+
+__attribute__((target("avx2,fma"))) int vlr_scan8_max(const vlr_scan *sc, long k, int valid,
+                                                      float above, float *vmax)
+{
+    __m256 v = values(sc, k), ninf = _mm256_set1_ps(-INFINITY);
+    /* a NaN value (opacity 0) and the lanes past the ray's end: -inf */
+    v = _mm256_blendv_ps(v, ninf, _mm256_cmp_ps(v, v, _CMP_UNORD_Q));
+    __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    v = _mm256_blendv_ps(ninf, v, _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(valid), lane)));
+    __m256 m = _mm256_max_ps(v, _mm256_permute2f128_ps(v, v, 1));
+    m = _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
+    m = _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+    float top = _mm256_cvtss_f32(m);
+    if (!(top > above))
+        return -1;
+    *vmax = top;
+    return __builtin_ctz((unsigned)_mm256_movemask_ps(_mm256_cmp_ps(v, m, _CMP_EQ_OQ)));
 }
 
 __attribute__((target("avx2,fma"))) unsigned vlr_scan8_out(const vlr_scan *sc, long k, int valid,
@@ -146,6 +192,206 @@ __attribute__((target("avx2,fma"))) unsigned vlr_scan8_out(const vlr_scan *sc, l
     __m256 in = _mm256_and_ps(_mm256_cmp_ps(v, _mm256_set1_ps(lo), _CMP_GT_OQ),
                               _mm256_cmp_ps(v, _mm256_set1_ps(hi), _CMP_LT_OQ));
     return ~(unsigned)_mm256_movemask_ps(in) & ((1u << valid) - 1);
+}
+
+/* ---- the float DVR of eight samples --------------------------------------- */
+
+#define DVR8 __attribute__((target("avx2,fma")))
+
+/* The opacity of values v: o's pieces, clamped to [0, 1] (NaN -> 0). */
+DVR8 static __m256 opacity8(const vlr_f8 *o, __m256 v)
+{
+    __m256 kx = _mm256_loadu_ps(o->kx);
+    __m256i lo = _mm256_setzero_si256();   /* the last knot at or below v (its piece) */
+    for (int i = 1; i < o->nk - 1; i++)
+        lo = _mm256_sub_epi32(lo, _mm256_castps_si256(
+                                      _mm256_cmp_ps(v, _mm256_set1_ps(o->kx[i]), _CMP_GE_OQ)));
+    __m256 x0 = _mm256_permutevar8x32_ps(kx, lo);
+    __m256 a = _mm256_permutevar8x32_ps(_mm256_loadu_ps(o->ka), lo);
+    __m256 sl = _mm256_permutevar8x32_ps(_mm256_loadu_ps(o->ks), lo);
+    __m256 r = _mm256_fmadd_ps(_mm256_sub_ps(v, x0), sl, a);
+    r = _mm256_blendv_ps(r, _mm256_set1_ps(o->below),
+                         _mm256_cmp_ps(v, _mm256_set1_ps(o->kx[0]), _CMP_LT_OQ));
+    r = _mm256_blendv_ps(r, _mm256_set1_ps(o->above),
+                         _mm256_cmp_ps(v, _mm256_set1_ps(o->kx[o->nk - 1]), _CMP_GE_OQ));
+    /* max and min give their second operand for a NaN: 0 */
+    return _mm256_min_ps(_mm256_max_ps(r, _mm256_setzero_ps()), _mm256_set1_ps(1));
+}
+
+/* Byte a of each lane of ga less byte c of gc, as floats. */
+DVR8 static inline __m256 diff_ps(__m256i ga, int a, __m256i gc, int c)
+{
+    __m256i m = _mm256_set1_epi32(0xff);
+    __m256i x = _mm256_and_si256(_mm256_srli_epi32(ga, 8 * a), m);
+    __m256i y = _mm256_and_si256(_mm256_srli_epi32(gc, 8 * c), m);
+    return _mm256_cvtepi32_ps(_mm256_sub_epi32(x, y));
+}
+
+/* u d1 + t d2 (a row's differences) */
+DVR8 static inline __m256 row_ps(__m256 u, __m256 d1, __m256 t, __m256 d2)
+{
+    return _mm256_fmadd_ps(u, d1, _mm256_mul_ps(t, d2));
+}
+
+/* a (b r0 + c r1) + d (b r2 + c r3) */
+DVR8 static inline __m256 blend_ps(__m256 a, __m256 d, __m256 b, __m256 c, const __m256 r[4])
+{
+    __m256 lo = _mm256_fmadd_ps(b, r[0], _mm256_mul_ps(c, r[1]));
+    __m256 hi = _mm256_fmadd_ps(b, r[2], _mm256_mul_ps(c, r[3]));
+    return _mm256_fmadd_ps(a, lo, _mm256_mul_ps(d, hi));
+}
+
+/* The gradient of eight inner samples placed at pl (vlr_shade4's rows
+ * of four bytes, eight lanes wide, in float). */
+DVR8 static void gradient8(const vlr_scan *sc, const place8 *pl, __m256i off, __m256 grad[3])
+{
+    const int *b = (const int *)(const void *)(sc->u8 - 1);
+    int sy = sc->st[1], sz = sc->st[2];
+    __m256i g[4][2], zl[2], zh[2];
+    for (int j = 0; j < 4; j++)
+        for (int z = 0; z < 2; z++)
+            g[j][z] = _mm256_i32gather_epi32(b, _mm256_add_epi32(off, _mm256_set1_epi32((j - 1) * sy + z * sz)), 1);
+    for (int y = 0; y < 2; y++) {
+        zl[y] = _mm256_i32gather_epi32(b, _mm256_add_epi32(off, _mm256_set1_epi32(y * sy - sz)), 1);
+        zh[y] = _mm256_i32gather_epi32(b, _mm256_add_epi32(off, _mm256_set1_epi32(y * sy + 2 * sz)), 1);
+    }
+    __m256 one = _mm256_set1_ps(1), tx = pl->t[0], ty = pl->t[1], tz = pl->t[2];
+    __m256 ux = _mm256_sub_ps(one, tx), uy = _mm256_sub_ps(one, ty), uz = _mm256_sub_ps(one, tz);
+    __m256 r[4];
+    for (int i = 0; i < 4; i++) {
+        __m256i q = g[1 + (i & 1)][i >> 1];
+        r[i] = row_ps(ux, diff_ps(q, 2, q, 0), tx, diff_ps(q, 3, q, 1));
+    }
+    grad[0] = blend_ps(uz, tz, uy, ty, r);
+    for (int i = 0; i < 4; i++) {
+        int x = 1 + (i & 1), z = i >> 1;
+        r[i] = row_ps(uy, diff_ps(g[2][z], x, g[0][z], x), ty, diff_ps(g[3][z], x, g[1][z], x));
+    }
+    grad[1] = blend_ps(uz, tz, ux, tx, r);
+    for (int i = 0; i < 4; i++) {
+        int x = 1 + (i & 1), y = i >> 1;
+        r[i] = row_ps(uz, diff_ps(g[1 + y][1], x, zl[y], x), tz, diff_ps(zh[y], x, g[1 + y][0], x));
+    }
+    grad[2] = blend_ps(uy, ty, ux, tx, r);
+}
+
+/* x^e for a whole e >= 0 */
+DVR8 static inline __m256 power_ps(__m256 x, int e)
+{
+    __m256 r = _mm256_set1_ps(1), b = x;
+    for (int n = e; n; n >>= 1, b = _mm256_mul_ps(b, b))
+        if (n & 1)
+            r = _mm256_mul_ps(r, b);
+    return r;
+}
+
+/* The colours of eight inner samples placed at pl (colour_lean in float),
+ * weighted by w (0 in the lanes not wanted) and summed into rgb. */
+DVR8 static void shade8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc, const place8 *pl,
+                        __m256i off, __m256 w, float rgb[3])
+{
+    __m256 g[3], N[3], col[3], zero = _mm256_setzero_ps();
+    gradient8(sc, pl, off, g);
+    for (int i = 0; i < 3; i++) {
+        N[i] = _mm256_fmadd_ps(_mm256_set1_ps(o->nm[i][0]), g[0],
+                               _mm256_fmadd_ps(_mm256_set1_ps(o->nm[i][1]), g[1],
+                                               _mm256_mul_ps(_mm256_set1_ps(o->nm[i][2]), g[2])));
+        col[i] = _mm256_set1_ps(ry->amb[i]);
+    }
+    __m256 len2 = _mm256_fmadd_ps(N[0], N[0], _mm256_fmadd_ps(N[1], N[1], _mm256_mul_ps(N[2], N[2])));
+    __m256 lit = _mm256_cmp_ps(len2, zero, _CMP_GT_OQ);   /* a zero normal: ambient only */
+    if (_mm256_movemask_ps(lit)) {
+        __m256 s = _mm256_div_ps(_mm256_set1_ps(1), _mm256_sqrt_ps(len2));
+        for (int i = 0; i < 3; i++)
+            N[i] = _mm256_and_ps(_mm256_mul_ps(N[i], s), lit);
+        for (int l = 0; l < ry->n_lights; l++) {
+            const float *L = ry->L[l], *H = ry->H[l];
+            __m256 nl = _mm256_fmadd_ps(N[0], _mm256_set1_ps(L[0]),
+                                        _mm256_fmadd_ps(N[1], _mm256_set1_ps(L[1]),
+                                                        _mm256_mul_ps(N[2], _mm256_set1_ps(L[2]))));
+            __m256 nh = _mm256_fmadd_ps(N[0], _mm256_set1_ps(H[0]),
+                                        _mm256_fmadd_ps(N[1], _mm256_set1_ps(H[1]),
+                                                        _mm256_mul_ps(N[2], _mm256_set1_ps(H[2]))));
+            if (o->flip) {   /* N turned round where it faces away from the light */
+                __m256 sign = _mm256_and_ps(_mm256_cmp_ps(nl, zero, _CMP_LT_OQ), _mm256_set1_ps(-0.0f));
+                nl = _mm256_xor_ps(nl, sign);
+                nh = _mm256_xor_ps(nh, sign);
+            }
+            __m256 diff = _mm256_mul_ps(_mm256_set1_ps(o->kd), _mm256_max_ps(nl, zero));
+            __m256 spec = _mm256_mul_ps(_mm256_set1_ps(o->ksp), power_ps(_mm256_max_ps(nh, zero), o->ne));
+            for (int i = 0; i < 3; i++)
+                col[i] = _mm256_fmadd_ps(_mm256_set1_ps(ry->rgb[l][i]),
+                                         _mm256_fmadd_ps(diff, _mm256_set1_ps(o->c[i]), spec), col[i]);
+        }
+    }
+    for (int i = 0; i < 3; i++) {
+        __m256 c = _mm256_min_ps(_mm256_max_ps(col[i], zero), _mm256_set1_ps(1));
+        __m256 x = _mm256_mul_ps(c, w);
+        __m128 h = _mm_add_ps(_mm256_castps256_ps128(x), _mm256_extractf128_ps(x, 1));
+        h = _mm_add_ps(h, _mm_movehl_ps(h, h));
+        h = _mm_add_ss(h, _mm_movehdup_ps(h));
+        rgb[i] += _mm_cvtss_f32(h);
+    }
+}
+
+DVR8 int vlr_dvr8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc, long k, int valid,
+                  float rgb[3], float *acc, float kk[8], unsigned *edge)
+{
+    place8 pl;
+    __m256 v = values_at(sc, k, &pl), op = opacity8(o, v);
+    __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    __m256 live = _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(valid), lane));
+    unsigned vis = (unsigned)_mm256_movemask_ps(
+        _mm256_and_ps(_mm256_cmp_ps(op, _mm256_setzero_ps(), _CMP_GT_OQ), live));
+    *edge = 0;
+    if (!vis)
+        return 0;
+    __m256 one = _mm256_set1_ps(1), alpha = _mm256_and_ps(op, live);   /* 0 where not visible */
+    if (o->expo != 1) {   /* 1 - (1 - o)^expo, lane by lane where o > 0 */
+        float al[8];
+        _mm256_storeu_ps(al, alpha);
+        for (unsigned u = vis; u; u &= u - 1)
+            al[__builtin_ctz(u)] = 1 - powf(1 - al[__builtin_ctz(u)], o->expo);
+        alpha = _mm256_loadu_ps(al);
+    }
+    /* front to back: the transmittance before lane j is T0 times the
+     * product of (1 - alpha) over the lanes before it (a prefix product
+     * in three steps), and lane j's weight is that times its alpha */
+    __m256 q = _mm256_sub_ps(one, alpha);
+    for (int sh = 1; sh <= 4; sh *= 2)
+        q = _mm256_mul_ps(q, up(q, sh, 1));
+    __m256 t0 = _mm256_set1_ps(1 - *acc);
+    __m256 after = _mm256_mul_ps(t0, q), before = _mm256_mul_ps(t0, up(q, 1, 1));
+    /* the first lane after which the ray is opaque ends it */
+    unsigned full = (unsigned)_mm256_movemask_ps(
+        _mm256_cmp_ps(after, _mm256_set1_ps(1 - VLR_OPAQUE), _CMP_LE_OQ));
+    int opaque = full != 0, last = opaque ? __builtin_ctz(full) : 7;
+    vis &= (2u << last) - 1;
+    __m256 w = _mm256_mul_ps(before, alpha);
+    float tl[8];
+    _mm256_storeu_ps(tl, after);
+    *acc = 1 - tl[last];
+    if (!ry)
+        return opaque;
+    /* inner cells: lo <= i <= hi on every axis */
+    __m256i in = _mm256_set1_epi32(-1);
+    for (int ax = 0; ax < 3; ax++) {
+        in = _mm256_andnot_si256(_mm256_cmpgt_epi32(_mm256_set1_epi32(o->lo[ax]), pl.i[ax]), in);
+        in = _mm256_andnot_si256(_mm256_cmpgt_epi32(pl.i[ax], _mm256_set1_epi32(o->hi[ax])), in);
+    }
+    unsigned inner = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(in)) & vis;
+    *edge = vis & ~inner;
+    if (*edge)
+        _mm256_storeu_ps(kk, w);
+    if (inner) {
+        /* lanes not shaded read at an inner cell's place (the volume has
+         * one: a lane is inner), their weight 0 */
+        __m256i safe = _mm256_set1_epi32(o->lo[0] * sc->st[0] + o->lo[1] * sc->st[1] + o->lo[2] * sc->st[2]);
+        __m256i on = _mm256_and_si256(in, _mm256_cmpgt_epi32(_mm256_set1_epi32(last + 1), lane));
+        __m256i off = _mm256_blendv_epi8(safe, pl.off, on);
+        shade8(o, ry, sc, &pl, off, _mm256_and_ps(w, _mm256_castsi256_ps(on)), rgb);
+    }
+    return opaque;
 }
 
 /* ---- the lean shading of four samples ---------------------------------------- */
@@ -324,6 +570,17 @@ unsigned vlr_scan8_out(const vlr_scan *sc, long k, int valid, float lo, float hi
 {
     (void)sc, (void)k, (void)lo, (void)hi;
     return (1u << valid) - 1;
+}
+int vlr_scan8_max(const vlr_scan *sc, long k, int valid, float above, float *vmax)
+{
+    (void)sc, (void)k, (void)valid, (void)above, (void)vmax;
+    return -1;   /* not called: vlr_simd_ok() is 0 */
+}
+int vlr_dvr8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc, long k, int valid,
+             float rgb[3], float *acc, float kk[8], unsigned *edge)
+{
+    (void)o, (void)ry, (void)sc, (void)k, (void)valid, (void)rgb, (void)acc, (void)kk, (void)edge;
+    return 0;   /* not called: vlr_simd_ok() is 0 */
 }
 
 #endif

@@ -132,6 +132,7 @@ typedef struct image_job {
     size_t bpp;                       /* bytes a pixel */
     vlr_job rect;                 /* the pixels to render (vlWindow) */
     unsigned char miss[16];       /* the bytes of a pixel whose rays all miss (bpp <= 16) */
+    int miss_zero;                /* all of them 0: such pixels are left as they start */
 } image_job;
 
 static double unit(double v) { return v > 0 ? (v < 1 ? v : 1) : 0; }
@@ -223,6 +224,8 @@ static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
             int ex = bx + VLR_BLOCK < x1 ? bx + VLR_BLOCK : x1;
             int ey = by + VLR_BLOCK < y1 ? by + VLR_BLOCK : y1;
             int empty = block_empty(j->c, bx, by, ex, ey);
+            if (empty && j->miss_zero)
+                continue;   /* the image starts zeroed (render_image) */
             for (int y = by; y < ey; y++)
                 for (int x = bx; x < ex; x++)
                     if (empty)
@@ -272,6 +275,9 @@ static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
     }
     ij.px = px;
     pixel(&ij, NULL, 0, 0, 1, ij.miss);
+    ij.miss_zero = 1;
+    for (size_t i = 0; i < ij.bpp; i++)
+        ij.miss_zero &= !ij.miss[i];
     if (s->has_window) {
         /* API.md vlWindow: the ordered corners, clipped to the image */
         ij.rect.x0 = s->window[0] > 0 ? s->window[0] : 0;

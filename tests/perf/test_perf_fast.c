@@ -6,7 +6,10 @@
  * loops) and with VL_NOFAST=1 (the general evaluator), and the images
  * must agree within 1/255 in every channel of every pixel; the scalar
  * loops' image, and the image without the view map (VL_NOFAST=map), must
- * be the fast one's bytes.  The scenes cover DVR with and without
+ * be the fast one's bytes, but for the float paths (DVR eight samples at
+ * once, MIP picks), which must be seen to run where they serve and whose
+ * images must be within 1/255 of the scalar loops' (a float image within
+ * 1e-5).  The scenes cover DVR with and without
  * normals, lit and unlit, point and directional lights, vlFlipNormal,
  * constant colours under directional lights (shaded four samples at once
  * with AVX2, which must be seen to happen where the processor has it, as
@@ -50,7 +53,8 @@ typedef struct scene {
     int normalise;
     int map;                     /* 0 ramp, 1 lookup, 2 tent (MIP: not monotone),
                                     3 MIP: a ramp flat at 1 above the middle (many
-                                    samples of the greatest opacity: the first wins) */
+                                    samples of the greatest opacity: the first wins),
+                                    4 DVR: a ramp of nine knots */
     double step;                 /* 0: 1 */
     int second;                  /* a second object, general, beside the first */
     int ss;                      /* vlSuperSample (0: none) */
@@ -122,6 +126,12 @@ static void mappings(const scene *sc)
         lo = -0.25, hi = 0.7, top = 2.05, a = -0.5;
     }
     double ramp[] = {a - 1, 0, lo, 0, hi, 0.8, top + 1, 0.8};
+    /* nine knots, more than the float DVR takes: up to 0.8 and down to 0.5 by turns */
+    double zigzag[18] = {a - 1, 0, lo, 0};
+    for (int i = 2; i < 9; i++) {
+        zigzag[2 * i] = lo + (top + 1 - lo) * (i - 1) / 7;
+        zigzag[2 * i + 1] = i % 2 ? 0.5 : 0.8;
+    }
     double lookup[] = {lo, 0.05, (lo + hi) / 2, 0.3, hi, 0.9};
     double mip[] = {a - 1, 0, lo, 0, top + 1, 1};
     double tent[] = {a - 1, 0, lo, 0, (lo + top) / 2, 1, top + 1, 0.2};
@@ -135,6 +145,8 @@ static void mappings(const scene *sc)
         vlMapping(1, VL_RAMP, 1, 3, mip);
     else if (sc->map == 1)
         vlMapping(1, VL_LOOKUP, 1, 3, lookup);
+    else if (sc->map == 4)
+        vlMapping(1, VL_RAMP, 1, 9, zigzag);
     else
         vlMapping(1, VL_RAMP, 1, 4, ramp);
     assert_vlerror(ERR_OK);
@@ -188,8 +200,9 @@ static double exponent(const scene *sc)
 
 /* What render() saw of the object's fast path: its samples shaded four at
  * once (vlr_shade4), its DVR samples scanned eight at once (vlr_scan8_out),
- * its opacity with a transparent gap. */
-enum { P_FOUR = 1, P_SCAN = 2, P_GAP = 4 };
+ * its opacity with a transparent gap, its DVR in float eight samples at
+ * once (vlr_dvr8), its MIP picks made in float (vlr_scan8_max). */
+enum { P_FOUR = 1, P_SCAN = 2, P_GAP = 4, P_F8 = 8, P_M8 = 16 };
 
 /* Render sc with VL_NOFAST = nofast (NULL: unset) on `threads` threads;
  * the pixels (malloc'd).  fast: whether the object took the fast path;
@@ -264,7 +277,8 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
     const vlr_fast *fa = c.objs[0].fast;
     *paths = !fa ? 0
                  : (fa->shade4 ? P_FOUR : 0) | (fa->simd_dvr ? P_SCAN : 0) |
-                       (fa->pf->n_gap > 0 ? P_GAP : 0);
+                       (fa->pf->n_gap > 0 ? P_GAP : 0) | (fa->dvr8 ? P_F8 : 0) |
+                       (fa->mip8 ? P_M8 : 0);
     vlr_ctx_free(&c);
     if (sc->second) {
         vlObject();                              /* general: a field function */
@@ -311,6 +325,24 @@ static char *float_image(const scene *sc, const char *nofast, size_t *n)
     return b;
 }
 
+/* Largest difference between the floats of two float images of n bytes
+ * (the same header: three lines). */
+static double float_diff(const char *a, const char *b, size_t n)
+{
+    size_t h = 0;
+    for (int lines = 0; h < n && lines < 3; h++)
+        lines += a[h] == '\n';
+    assert_memory_equal(a, b, h);
+    double m = 0;
+    for (size_t i = h; i + sizeof(float) <= n; i += sizeof(float)) {
+        float x, y;
+        memcpy(&x, a + i, sizeof x);
+        memcpy(&y, b + i, sizeof y);
+        m = fabs((double)x - y) > m ? fabs((double)x - y) : m;
+    }
+    return m;
+}
+
 static void check(const scene *sc)
 {
     int f_fast, f_scalar, f_general, f_nomap, paths, paths_scalar, unused;
@@ -332,10 +364,14 @@ static void check(const scene *sc)
     assert_true(distinct >= 12);   /* a picture, not a blank */
     /* the view map skips only samples the walk would skip, the scans only
      * samples that cannot be the pick (MIP) or are transparent (DVR): the
-     * same bytes */
+     * same bytes; the float DVR and MIP are within 1/255 of the scalar
+     * loops, as of the general evaluator */
     assert_true(f_nomap);
     assert_memory_equal(fast, nomap, W * H * 3);
-    assert_memory_equal(fast, scalar, W * H * 3);
+    if (paths & (P_F8 | P_M8))
+        assert_true(max_diff(fast, scalar) <= 1);
+    else
+        assert_memory_equal(fast, scalar, W * H * 3);
     /* four at once: lean DVR of a whole exponent on uint8 trilinear data,
      * where the processor has AVX2, and never without the simd paths */
     double ne = exponent(sc);
@@ -345,12 +381,26 @@ static void check(const scene *sc)
     /* eight DVR samples scanned at once: trilinear data whose opacity has
      * a transparent gap, where the processor has AVX2 */
     assert_int_equal(!!(paths & P_SCAN), !sc->mip && !sc->nearest && (paths & P_GAP) && vlr_simd_ok());
-    assert_false(paths_scalar & (P_FOUR | P_SCAN));
+    /* the float DVR: lean DVR shaded in fours whose opacity has at most
+     * eight knots */
+    assert_int_equal(!!(paths & P_F8), lean && sc->map != 4 && vlr_simd_ok());
+    /* MIP picks in float: trilinear data whose opacity rises (no flat
+     * pieces where it is above 0, as the tent and the flat top have) */
+    assert_int_equal(!!(paths & P_M8), sc->mip && !sc->nearest && sc->map != 2 && sc->map != 3 &&
+                                           vlr_simd_ok());
+    assert_false(paths_scalar & (P_FOUR | P_SCAN | P_F8 | P_M8));
     if (sc->lean) {   /* the colours' bits too, not only their bytes */
         size_t n1, n2;
         char *a = float_image(sc, NULL, &n1), *b = float_image(sc, "simd", &n2);
         assert_int_equal(n1, n2);
-        assert_memory_equal(a, b, n1);
+        double d = float_diff(a, b, n1);
+        if (getenv("VLT_VERBOSE"))
+            print_error("%s: floats differ by %g\n", sc->name, d);
+        /* float arithmetic: within 1e-5 of the doubles (a byte is 4e-3) */
+        if (paths & P_F8)
+            assert_true(d <= 1e-5);
+        else
+            assert_memory_equal(a, b, n1);
         free(a);
         free(b);
     }
@@ -410,6 +460,9 @@ static void test_dvr_lean(void **state)
     check(SCENE(.name = "dvr lean, N 7.5: one at a time", .lean = 1, .ne = 7.5));
     check(SCENE(.name = "dvr lean, nearest: one at a time", .lean = 1, .nearest = 1));
     check(SCENE(.name = "dvr lean, float data: one at a time", .lean = 1, .fdata = 1));
+    check(SCENE(.name = "dvr lean, lookup table, rotated", .lean = 1, .map = 1,
+                .xform = XF_ROTATED));
+    check(SCENE(.name = "dvr lean, nine knots: not in float", .lean = 1, .map = 4));
 }
 
 static void test_mip(void **state)
