@@ -1075,10 +1075,11 @@ typedef struct fdvr {
     float *rgb, acc;
     vlr_batch b;                  /* shade4: the samples not yet shaded */
     const vlr_f8ray *s8;          /* dvr8: sh in float */
-    /* sh and s8 when they are not the view's: the last members, which
-     * the initialiser of a ray's state (vlr_fast_dvr) leaves as they are */
+    /* the members vlr_fast_dvr does not zero for each ray: sh and s8 when
+     * they are not the view's, and dvr8's scan of the ray */
     fshade own;
     vlr_f8ray own8;
+    vlr_scan scan;
 } fdvr;
 
 /* Add a sample's colour col of weight kk to the ray's. */
@@ -1154,12 +1155,12 @@ static void dvr8_ray(fdvr *p)
 /* Samples s .. s + valid - 1 of the ray by vlr_dvr8, the colours of those
  * whose cell lies at the volume's edge from colour_lean; 1 when the ray
  * is then opaque. */
-static int dvr8_run(fdvr *p, const vlr_scan *sc, long s, int valid)
+static int dvr8_run(fdvr *p, long s, int valid)
 {
     const vlr_fast *fa = p->ob->fast;
     float kk[8];
     unsigned edge;
-    int opaque = vlr_dvr8(&fa->f8, p->s8, sc, s, valid, p->rgb, &p->acc, kk, &edge);
+    int opaque = vlr_dvr8(&fa->f8, p->s8, &p->scan, s, valid, p->rgb, &p->acc, kk, &edge);
     for (; edge; edge &= edge - 1) {
         int j = __builtin_ctz(edge);
         fsample fs;
@@ -1170,6 +1171,33 @@ static int dvr8_run(fdvr *p, const vlr_scan *sc, long s, int valid)
         add_colour(p, kk[j], col);
     }
     return opaque;
+}
+
+/* The float DVR's march from sample k: eight samples a call, each eight
+ * starting past the transparent blocks (the leap table) its first sample
+ * lies in.  No block walk: the view map has started the ray near its
+ * first visible sample, and a lean object's ray is soon opaque (DVR
+ * 512^2: 20M fewer instructions than walking every block). */
+static void dvr8_march(fdvr *p, long k)
+{
+    const vlr_fast *fa = p->ob->fast;
+    const vlp_fast *f = fa->pf;
+    const fray *fr = p->fr;
+    scan_ray(fa, fr, &p->scan);
+    dvr8_ray(p);
+    while (k < fr->n) {
+        int b[3];
+        block_at(fa, fr, k, b);
+        int r = f->leap[block_index(f, b)];
+        if (r) {
+            k = leave_cube(fa, fr, k, b, r);
+            continue;
+        }
+        int valid = fr->n - k < 8 ? (int)(fr->n - k) : 8;
+        if (dvr8_run(p, k, valid))
+            return;
+        k += valid;
+    }
 }
 
 /* Whether the sample placed at fs lies in a cell whose voxels' values
@@ -1220,11 +1248,13 @@ static inline int cell_clear(const vlp_fast *f, const fsample *fs)
         const vlp_fast *f = fa->pf;                                                     \
         const fray *fr = p->fr;                                                         \
         vlr_scan sc;                                                                    \
-        int f8 = !nn && fa->dvr8, simd = !nn && fa->simd_dvr && !f8;                    \
-        if (simd || f8)                                                                 \
+        int simd = !nn && fa->simd_dvr;                                                 \
+        if (!nn && fa->dvr8) {                                                          \
+            dvr8_march(p, k);                                                           \
+            return;                                                                     \
+        }                                                                               \
+        if (simd)                                                                       \
             scan_ray(fa, fr, &sc);                                                      \
-        if (f8)                                                                         \
-            dvr8_ray(p);                                                                \
         long done = k;   /* the scan has taken the samples before it */                 \
         fwalk w;                                                                        \
         walk_init(&w, fa, fr, k);                                                       \
@@ -1235,12 +1265,6 @@ static inline int cell_clear(const vlp_fast *f, const fsample *fs)
             long end = walk_end(&w, fr, k);                                             \
             /* eight samples a scan, in order, across the block's end too \
              * (as MIP's): a sample it drops is transparent */                  \
-            for (long s = k > done ? k : done; f8 && !leap && s < end; s = done) {      \
-                int valid = fr->n - s < 8 ? (int)(fr->n - s) : 8;                       \
-                if (dvr8_run(p, &sc, s, valid))                                         \
-                    return;                                                             \
-                done = s + valid;                                                       \
-            }                                                                           \
             for (long s = k > done ? k : done; simd && !leap && s < end; s = done) {    \
                 int valid = fr->n - s < 8 ? (int)(fr->n - s) : 8;                       \
                 for (unsigned u = vlr_scan8_out(&sc, s, valid, fa->slo, fa->shi); u; u &= u - 1) \
@@ -1248,7 +1272,7 @@ static inline int cell_clear(const vlp_fast *f, const fsample *fs)
                         return;                                                         \
                 done = s + valid;                                                       \
             }                                                                           \
-            for (; !simd && !f8 && !leap && k < end; k++)                               \
+            for (; !simd && !leap && k < end; k++)                                      \
                 if (name##_at(p, d, k))                                                 \
                     return;                                                             \
             k = end;                                                                    \
