@@ -1317,6 +1317,36 @@ typedef struct fmip {
     float fv;                     /* mip8: the pick's float value */
 } fmip;
 
+/* MIP picks in float from sample k: eight samples a call, each eight
+ * starting past the blocks its first sample lies in whose bound cannot
+ * beat the maximum (the level leap tables), as the walk would skip them;
+ * no block walk. */
+static void mip8_march(const vlr_fast *fa, const fray *fr, long k, fmip *m)
+{
+    const vlp_fast *f = fa->pf;
+    vlr_scan sc;
+    int level = 0;   /* as the walk's */
+    scan_ray(fa, fr, &sc);
+    while (k < fr->n) {
+        int b[3];
+        block_at(fa, fr, k, b);
+        size_t bi = block_index(f, b);
+        if (f->bmax[bi] <= m->top) {
+            while (level + 1 < VLP_FAST_LEVELS && f->lthr[level + 1] <= m->top)
+                level++;
+            int r = f->lleap[level][bi];
+            k = leave_cube(fa, fr, k, b, r > 1 ? r : 1);
+            continue;
+        }
+        int valid = fr->n - k < 8 ? (int)(fr->n - k) : 8, j;
+        if ((j = vlr_scan8_max(&sc, k, valid, m->fv, &m->fv)) >= 0) {
+            m->ktop = k + j;
+            m->top = opacity_at(f, m->fv);
+        }
+        k += valid;
+    }
+}
+
 /* The scan for voxels of type T: first the seed's sample (at ts steps from
  * t0, unless ts is NaN), then sample by sample, or for a non-decreasing
  * opacity through the scan, dropping samples below the greatest value so
@@ -1376,9 +1406,19 @@ typedef struct fmip {
         const vlp_fast *f = fa->pf;                                                     \
         if (ts == ts)                                                                   \
             name##_seed(fa, fr, d, k, ts, m);                                           \
+        if (!nn && fa->mip8) {   /* then the pick's own value, opacity and colour */   \
+            mip8_march(fa, fr, k, m);                                                   \
+            if (m->ktop >= 0) {                                                         \
+                m->vtop = name##_value(fa, fr, d, m->ktop);                             \
+                m->top = opacity_at(f, m->vtop);                                        \
+                if (!(m->top > 0))                                                      \
+                    m->ktop = -1;                                                       \
+            }                                                                           \
+            return;                                                                     \
+        }                                                                               \
         vlr_scan sc;                                                                    \
-        int f8 = !nn && fa->mip8, simd = !nn && fa->simd_mip && !f8;                    \
-        if (simd || f8)                                                                 \
+        int simd = !nn && fa->simd_mip;                                                 \
+        if (simd)                                                                       \
             scan_ray(fa, fr, &sc);                                                      \
         fwalk w;                                                                        \
         int level = 0;   /* the highest level the maximum has reached: lthr rises \
@@ -1401,14 +1441,6 @@ typedef struct fmip {
              * block's end too: a sample of a block the walk would skip \
              * cannot be the pick, so evaluating it changes nothing, and one \
              * the next block scans is not scanned twice */                   \
-            for (long s = k > done ? k : done; f8 && s < end && m->top < bmax; s = done) { \
-                int valid = fr->n - s < 8 ? (int)(fr->n - s) : 8, j;                    \
-                if ((j = vlr_scan8_max(&sc, s, valid, m->fv, &m->fv)) >= 0) {            \
-                    m->ktop = s + j;                                                    \
-                    m->top = opacity_at(f, m->fv);                                      \
-                }                                                                       \
-                done = s + valid;                                                       \
-            }                                                                           \
             for (long s = k > done ? k : done; simd && s < end && m->top < bmax; s = done) { \
                 int valid = fr->n - s < 8 ? (int)(fr->n - s) : 8;                       \
                 unsigned u = vlr_scan8_min(&sc, s, valid, (float)(m->seen - fa->delta),  \
@@ -1417,16 +1449,10 @@ typedef struct fmip {
                     name##_one(fa, fr, d, s + __builtin_ctz(u), 1, m);                  \
                 done = s + valid;                                                       \
             }                                                                           \
-            for (; !simd && !f8 && k < end && m->top < bmax; k++)                       \
+            for (; !simd && k < end && m->top < bmax; k++)                              \
                 name##_one(fa, fr, d, k, 0, m);                                         \
             k = end;                                                                    \
             walk_step(&w, f);                                                           \
-        }                                                                               \
-        if (f8 && m->ktop >= 0) {   /* the pick's own value, opacity and colour */     \
-            m->vtop = name##_value(fa, fr, d, m->ktop);                                 \
-            m->top = opacity_at(f, m->vtop);                                            \
-            if (!(m->top > 0))                                                          \
-                m->ktop = -1;                                                           \
         }                                                                               \
     }
 
