@@ -1317,16 +1317,26 @@ typedef struct fmip {
     float fv;                     /* mip8: the pick's float value */
 } fmip;
 
-/* MIP picks in float from sample k: eight samples a call, each eight
- * starting past the blocks its first sample lies in whose bound cannot
- * beat the maximum (the level leap tables), as the walk would skip them;
- * no block walk. */
-static void mip8_march(const vlr_fast *fa, const fray *fr, long k, fmip *m)
+/* MIP picks in float from sample k, the seed's (at ts steps from t0, as
+ * for the scan below) first: eight samples a call, each eight starting
+ * past the blocks its first sample lies in whose bound cannot beat the
+ * maximum (the level leap tables), as the walk would skip them; no block
+ * walk.  The pick's value is its float value. */
+static void mip8_march(const vlr_fast *fa, const fray *fr, long k, double ts, fmip *m)
 {
     const vlp_fast *f = fa->pf;
     vlr_scan sc;
     int level = 0;   /* as the walk's */
     scan_ray(fa, fr, &sc);
+    double ks = floor(ts);
+    float v;
+    if (ks >= (double)k && ks < (double)fr->n && vlr_scan8_max(&sc, (long)ks, 1, -INFINITY, &v) == 0 &&
+        opacity_at(f, v) > 0) {
+        /* the scan gives the seed's sample this float value again, so
+         * just below it the seed, or an earlier sample as high, is found */
+        m->fv = nextafterf(v, -INFINITY);
+        m->top = opacity_at(f, m->fv);
+    }
     while (k < fr->n) {
         int b[3];
         block_at(fa, fr, k, b);
@@ -1345,6 +1355,9 @@ static void mip8_march(const vlr_fast *fa, const fray *fr, long k, fmip *m)
         }
         k += valid;
     }
+    m->vtop = m->fv;
+    if (!(m->top > 0))
+        m->ktop = -1;   /* only transparent samples */
 }
 
 /* The scan for voxels of type T: first the seed's sample (at ts steps from
@@ -1375,11 +1388,6 @@ static void mip8_march(const vlr_fast *fa, const fray *fr, long k, fmip *m)
         double v = name##_value(fa, fr, d, (long)ks), o = opacity_at(fa->pf, v);        \
         if (!(o > 0))                                                                   \
             return;                                                                     \
-        if (fa->mip8) {   /* below the seed's float value, whose error is < delta */   \
-            m->fv = (float)(v - 2 * fa->delta);                                         \
-            m->top = opacity_at(fa->pf, m->fv);                                         \
-            return;                                                                     \
-        }                                                                               \
         m->top = nextafter(o, 0);                                                       \
         if (fa->pf->rises && v > m->seen)                                               \
             m->seen = v;                                                                \
@@ -1404,18 +1412,12 @@ static void mip8_march(const vlr_fast *fa, const fray *fr, long k, fmip *m)
                      fmip *m)                                                           \
     {                                                                                   \
         const vlp_fast *f = fa->pf;                                                     \
-        if (ts == ts)                                                                   \
-            name##_seed(fa, fr, d, k, ts, m);                                           \
-        if (!nn && fa->mip8) {   /* then the pick's own value, opacity and colour */   \
-            mip8_march(fa, fr, k, m);                                                   \
-            if (m->ktop >= 0) {                                                         \
-                m->vtop = name##_value(fa, fr, d, m->ktop);                             \
-                m->top = opacity_at(f, m->vtop);                                        \
-                if (!(m->top > 0))                                                      \
-                    m->ktop = -1;                                                       \
-            }                                                                           \
+        if (!nn && fa->mip8) {                                                          \
+            mip8_march(fa, fr, k, ts, m);                                               \
             return;                                                                     \
         }                                                                               \
+        if (ts == ts)                                                                   \
+            name##_seed(fa, fr, d, k, ts, m);                                           \
         vlr_scan sc;                                                                    \
         int simd = !nn && fa->simd_mip;                                                 \
         if (simd)                                                                       \
