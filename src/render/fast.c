@@ -1332,8 +1332,10 @@ static void mip8_march(const vlr_fast *fa, const fray *fr, long k, double ts, fm
     float v;
     if (ks >= (double)k && ks < (double)fr->n && vlr_scan8_max(&sc, (long)ks, 1, -INFINITY, &v) == 0 &&
         opacity_at(f, v) > 0) {
-        /* the scan gives the seed's sample this float value again, so
-         * just below it the seed, or an earlier sample as high, is found */
+        /* the pick so far; the scan gives the seed's sample this float
+         * value again, so from just below it the seed, or an earlier
+         * sample as high, is found as the pick */
+        m->ktop = (long)ks;
         m->fv = nextafterf(v, -INFINITY);
         m->top = opacity_at(f, m->fv);
     }
