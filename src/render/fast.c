@@ -14,11 +14,15 @@
  * shading is API.md semantics 6 as shade.c computes it, for the cases the
  * fast path takes (no shadows, no reflection).  Arithmetic is in double,
  * as in the general path, so the two agree to rounding, but for the two
- * float paths of fast_simd.c: a lean object's DVR with an opacity of at
- * most VLR_F8_KNOTS knots, eight samples at once (vlr_dvr8: DVR 512^2
- * 24% faster than the double scan, exact march and four-wide shading),
- * and the MIP pick of an opacity that rises (vlr_scan8_max: 5%); their
- * images are held to the general path's bound of 1/255.  A lean object's
+ * float paths of fast_simd.c (their images held to the general path's
+ * bound of 1/255): a lean object's DVR with an opacity of at most
+ * VLR_F8_KNOTS knots, eight samples at once (vlr_dvr8), and the MIP pick
+ * of an opacity that rises (vlr_scan8_max).  They march without the
+ * block walk (1. below): at each eight samples they look up the block of
+ * the first and leave it, and the cube of blocks around it its leap
+ * table gives, when it is transparent (MIP: cannot beat the maximum).
+ * Against the double scans, exact samples and walk, one thread: DVR
+ * 512^2 35% faster, MIP 512^2 19%.  A lean object's
  * samples (constant fields, directional lights; uint8 trilinear data)
  * wait in fours for their colours, which fast_simd.c's vlr_shade4 makes
  * at once with the same operations (the ray's colour adds them up in
