@@ -22,7 +22,7 @@
  * the first and leave it, and the cube of blocks around it its leap
  * table gives, when it is transparent (MIP: cannot beat the maximum).
  * Against the double scans, exact samples and walk, one thread: DVR
- * 512^2 35% faster, MIP 512^2 19%.  A lean object's
+ * 512^2 34% faster, MIP 512^2 20%.  A lean object's
  * samples (constant fields, directional lights; uint8 trilinear data)
  * wait in fours for their colours, which fast_simd.c's vlr_shade4 makes
  * at once with the same operations (the ray's colour adds them up in
