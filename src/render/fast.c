@@ -17,7 +17,7 @@
  * float paths of fast_simd.c (their images held to the general path's
  * bound of 1/255): a lean object's DVR with an opacity of at most
  * VLR_F8_KNOTS knots, eight samples at once (vlr_dvr8), and the MIP pick
- * of an opacity that rises (vlr_scan8_max).  They march without the
+ * of an opacity that rises (vlr_scan_max).  They march without the
  * block walk (1. below): at each eight samples they look up the block of
  * the first and leave it, and the cube of blocks around it its leap
  * table gives, when it is transparent (MIP: cannot beat the maximum).
@@ -1322,10 +1322,10 @@ typedef struct fmip {
 } fmip;
 
 /* MIP picks in float from sample k, the seed's (at ts steps from t0, as
- * for the scan below) first: eight samples a call, each eight starting
- * past the blocks its first sample lies in whose bound cannot beat the
- * maximum (the level leap tables), as the walk would skip them; no block
- * walk.  The pick's value is its float value. */
+ * for the scan below) first: VLR_MIP_RUN samples a call, each run
+ * starting past the blocks its first sample lies in whose bound cannot
+ * beat the maximum (the level leap tables), as the walk would skip them;
+ * no block walk.  The pick's value is its float value. */
 static void mip8_march(const vlr_fast *fa, const fray *fr, long k, double ts, fmip *m)
 {
     const vlp_fast *f = fa->pf;
@@ -1334,7 +1334,7 @@ static void mip8_march(const vlr_fast *fa, const fray *fr, long k, double ts, fm
     scan_ray(fa, fr, &sc);
     double ks = floor(ts);
     float v;
-    if (ks >= (double)k && ks < (double)fr->n && vlr_scan8_max(&sc, (long)ks, 1, -INFINITY, &v) == 0 &&
+    if (ks >= (double)k && ks < (double)fr->n && vlr_scan_max(&sc, (long)ks, 1, -INFINITY, &v) == 0 &&
         opacity_at(f, v) > 0) {
         /* the pick so far; the scan gives the seed's sample this float
          * value again, so from just below it the seed, or an earlier
@@ -1354,8 +1354,8 @@ static void mip8_march(const vlr_fast *fa, const fray *fr, long k, double ts, fm
             k = leave_cube(fa, fr, k, b, r > 1 ? r : 1);
             continue;
         }
-        int valid = fr->n - k < 8 ? (int)(fr->n - k) : 8, j;
-        if ((j = vlr_scan8_max(&sc, k, valid, m->fv, &m->fv)) >= 0) {
+        int valid = fr->n - k < VLR_MIP_RUN ? (int)(fr->n - k) : VLR_MIP_RUN, j;
+        if ((j = vlr_scan_max(&sc, k, valid, m->fv, &m->fv)) >= 0) {
             m->ktop = k + j;
             m->top = opacity_at(f, m->fv);
         }

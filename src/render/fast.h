@@ -12,7 +12,7 @@
  * fast.c), so every sample it keeps is then evaluated in double exactly
  * as before.  It runs on trilinear data of at most VLR_SIMD_DIM voxels
  * per axis (float positions are exact enough there for delta to hold).
- * The float paths (vlr_dvr8, vlr_scan8_max) are not filters: their
+ * The float paths (vlr_dvr8, vlr_scan_max) are not filters: their
  * results are used as they are, within 1/255 of the double ones.
  */
 #ifndef VLR_FAST_H
@@ -140,7 +140,7 @@ typedef struct vlr_fast {
     vlr_scan scan;                /* the scan's object part (the ray part per ray) */
     int shade4;                   /* DVR samples are shaded four at once: vlr_shade4 */
     int dvr8;                     /* DVR in float, eight samples at once: vlr_dvr8 */
-    int mip8;                     /* MIP picks in float: vlr_scan8_max */
+    int mip8;                     /* MIP picks in float: vlr_scan_max */
     vlr_f8 f8;
     vlr_f8ray view8;              /* the view's rays' shading terms in float */
     vlr_vmap *vmap;               /* NULL: no orthographic view, or no memory for it */
@@ -157,10 +157,14 @@ typedef struct vlr_fast {
  * a lower value may have the same opacity and then be the pick. */
 unsigned vlr_scan8_min(const vlr_scan *sc, long k, int valid, float min, float delta);
 
-/* Of the `valid` MIP samples k .. k + valid - 1, in float: the first of
- * those of the greatest value, when that value is above `above` (its
- * lane; the value in *vmax), else -1. */
-int vlr_scan8_max(const vlr_scan *sc, long k, int valid, float above, float *vmax);
+/* Samples a call of the float MIP takes: two scans of eight (one had
+ * 7% fewer in the time of two; 24 and 32 ran as 16). */
+#define VLR_MIP_RUN 16
+
+/* Of the `valid` (at most VLR_MIP_RUN) MIP samples k .. k + valid - 1, in
+ * float: the first of those of the greatest value, when that value is
+ * above `above` (its offset from k; the value in *vmax), else -1. */
+int vlr_scan_max(const vlr_scan *sc, long k, int valid, float above, float *vmax);
 
 /* Of the `valid` DVR samples k .. k + valid - 1: bit j clear when sample
  * k + j's float value lies in (lo, hi), so that its value lies in the

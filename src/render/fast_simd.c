@@ -26,7 +26,7 @@
  * weights front to back (a prefix product of the transparencies), and
  * the colours of those in inner cells from the same twelve gathers eight
  * lanes wide (fused multiply-adds allowed: its results are held to
- * 1/255, not to the doubles' bits).  vlr_scan8_max gives a MIP ray's
+ * 1/255, not to the doubles' bits).  vlr_scan_max gives a MIP ray's
  * first sample of the greatest float value.
  */
 #include <math.h>
@@ -166,22 +166,37 @@ __attribute__((target("avx2,fma"))) unsigned vlr_scan8_min(const vlr_scan *sc, l
     return (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(v, thr, _CMP_GE_OQ));
 }
 
-__attribute__((target("avx2,fma"))) int vlr_scan8_max(const vlr_scan *sc, long k, int valid,
-                                                      float above, float *vmax)
+/* Samples k .. k + 7 of which `valid` are the ray's, -inf for a NaN
+ * value (opacity 0) and past the ray's end. */
+__attribute__((target("avx2,fma"))) static __m256 values_live(const vlr_scan *sc, long k, int valid)
 {
     __m256 v = values(sc, k), ninf = _mm256_set1_ps(-INFINITY);
-    /* a NaN value (opacity 0) and the lanes past the ray's end: -inf */
     v = _mm256_blendv_ps(v, ninf, _mm256_cmp_ps(v, v, _CMP_UNORD_Q));
     __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    v = _mm256_blendv_ps(ninf, v, _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(valid), lane)));
-    __m256 m = _mm256_max_ps(v, _mm256_permute2f128_ps(v, v, 1));
+    return _mm256_blendv_ps(ninf, v, _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(valid), lane)));
+}
+
+__attribute__((target("avx2,fma"))) int vlr_scan_max(const vlr_scan *sc, long k, int valid,
+                                                      float above, float *vmax)
+{
+    __m256 v[VLR_MIP_RUN / 8], all = _mm256_set1_ps(-INFINITY);
+    int n = (valid + 7) / 8;
+    for (int c = 0; c < n; c++) {
+        v[c] = values_live(sc, k + 8 * c, valid - 8 * c);
+        all = _mm256_max_ps(all, v[c]);
+    }
+    __m256 m = _mm256_max_ps(all, _mm256_permute2f128_ps(all, all, 1));
     m = _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
     m = _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
     float top = _mm256_cvtss_f32(m);
     if (!(top > above))
         return -1;
     *vmax = top;
-    return __builtin_ctz((unsigned)_mm256_movemask_ps(_mm256_cmp_ps(v, m, _CMP_EQ_OQ)));
+    for (int c = 0;; c++) {
+        unsigned eq = (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(v[c], m, _CMP_EQ_OQ));
+        if (eq)
+            return 8 * c + __builtin_ctz(eq);
+    }
 }
 
 __attribute__((target("avx2,fma"))) unsigned vlr_scan8_out(const vlr_scan *sc, long k, int valid,
@@ -571,7 +586,7 @@ unsigned vlr_scan8_out(const vlr_scan *sc, long k, int valid, float lo, float hi
     (void)sc, (void)k, (void)lo, (void)hi;
     return (1u << valid) - 1;
 }
-int vlr_scan8_max(const vlr_scan *sc, long k, int valid, float above, float *vmax)
+int vlr_scan_max(const vlr_scan *sc, long k, int valid, float above, float *vmax)
 {
     (void)sc, (void)k, (void)valid, (void)above, (void)vmax;
     return -1;   /* not called: vlr_simd_ok() is 0 */

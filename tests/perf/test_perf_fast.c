@@ -201,7 +201,7 @@ static double exponent(const scene *sc)
 /* What render() saw of the object's fast path: its samples shaded four at
  * once (vlr_shade4), its DVR samples scanned eight at once (vlr_scan8_out),
  * its opacity with a transparent gap, its DVR in float eight samples at
- * once (vlr_dvr8), its MIP picks made in float (vlr_scan8_max). */
+ * once (vlr_dvr8), its MIP picks made in float (vlr_scan_max). */
 enum { P_FOUR = 1, P_SCAN = 2, P_GAP = 4, P_F8 = 8, P_M8 = 16 };
 
 /* Render sc with VL_NOFAST = nofast (NULL: unset) on `threads` threads;
