@@ -194,6 +194,35 @@ static int shade4_ok(const vlr_fast *fa)
            ne <= 64 && ne == (int)ne && simd_dims(pf);
 }
 
+/* The steepest piece of ramp m's component j (its greatest |dv / dx|). */
+static double ramp_slope(const vls_mapping *m, int j)
+{
+    double top = 0;
+    for (int i = 0; i + 1 < m->n; i++) {
+        double dv = m->v[(size_t)(i + 1) * (size_t)m->k + (size_t)j] -
+                    m->v[(size_t)i * (size_t)m->k + (size_t)j];
+        top = fmax(top, fabs(dv / (m->x[i + 1] - m->x[i])));
+    }
+    return top;
+}
+
+/* Whether field i's values are near enough to their doubles when taken
+ * from a float value (the float paths): a constant, or a ramp of the
+ * value whose steepest piece moves less than 1/512 (half an 8-bit level)
+ * over delta, the bound on a float value's error.  A lookup table is a
+ * step where the float and the double may fall on either side: not in
+ * float.  (The error of the float position grows with the volume's size,
+ * and delta with it: a long volume under a steep ramp stays in double.) */
+static int float_ok(const vlr_fast *fa, int i)
+{
+    const vlp_fast *pf = fa->pf;
+    const vlp_fnode *n = &pf->nodes[pf->field[i]];
+    if (n->kind == VLP_FN_CONST)
+        return 1;
+    return fa->scan_ok && n->kind == VLP_FN_MAP && pf->nodes[n->src].kind == VLP_FN_VALUE &&
+           n->map->type == VL_RAMP && fa->delta * ramp_slope(n->map, n->j) <= 1.0 / 512;
+}
+
 /* The float DVR's terms (vlr_dvr8), for a lean object shaded in fours
  * whose opacity is a transfer function of the value of at most
  * VLR_F8_KNOTS knots; 0 when it cannot serve the object. */
@@ -201,24 +230,24 @@ static int dvr8_setup(const vlr_obj *ob, vlr_fast *fa)
 {
     const vlp_fast *pf = fa->pf;
     const vlp_fnode *on = &pf->nodes[pf->field[0]];
-    if (ob->type != VL_DVR || !fa->shade4 || !fa->scan_ok || on->kind != VLP_FN_MAP ||
-        pf->nodes[on->src].kind != VLP_FN_VALUE || on->map->n > VLR_F8_KNOTS)
+    if (ob->type != VL_DVR || !fa->shade4 || !float_ok(fa, 0) || on->kind != VLP_FN_MAP ||
+        on->map->n > VLR_F8_KNOTS)
         return 0;
     const vls_mapping *m = on->map;
     const double *x = m->x;
     int n = m->n, k = m->k, j = on->j;
     vlr_f8 *o = &fa->f8;
-    /* vlp_map_value's pieces */
+    /* vlp_map_value's pieces of the ramp (float_ok) */
     o->nk = n;
     for (int i = 0; i < n; i++) {
         double a = m->v[(size_t)i * (size_t)k + (size_t)j];
         o->kx[i] = (float)x[i];
         o->ka[i] = (float)a;
-        o->ks[i] = m->type == VL_RAMP && i + 1 < n
+        o->ks[i] = i + 1 < n
                        ? (float)((m->v[(size_t)(i + 1) * (size_t)k + (size_t)j] - a) / (x[i + 1] - x[i]))
                        : 0;
     }
-    o->below = m->type == VL_RAMP ? o->ka[0] : 0;
+    o->below = o->ka[0];
     o->above = o->ka[n - 1];
     o->expo = (float)ob->expo;
     for (int a = 0; a < 3; a++) {
@@ -278,8 +307,12 @@ void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
     dvr_gap(fa, ob->type == VL_DVR);
     fa->shade4 = shade4_ok(fa);
     fa->dvr8 = dvr8_setup(ob, fa);
-    /* in float, a MIP pick needs values of different opacities (rises) */
+    /* in float, a MIP pick needs values of different opacities (rises);
+     * its opacity and colour (vlr_fast_mip: fields 0 to 4) come from its
+     * float value */
     fa->mip8 = ob->type == VL_MIP && fa->simd_mip && pf->rises;
+    for (int i = 0; i <= 4; i++)
+        fa->mip8 &= float_ok(fa, i);
     ob->fast = fa;
 }
 
@@ -1321,6 +1354,17 @@ typedef struct fmip {
     float fv;                     /* mip8: the pick's float value */
 } fmip;
 
+/* The float MIP's bound for skipping with the greatest float value fv so
+ * far: the opacity at fv less the float error.  A block of a bound no
+ * greater holds no sample whose float value is above fv (its value,
+ * within delta of that, would be above fv - delta, and the opacity
+ * rises), so what is skipped could not be the pick: the pick, the first
+ * sample of the greatest float value, is the same whatever the seed. */
+static double mip8_bound(const vlr_fast *fa, float fv)
+{
+    return opacity_at(fa->pf, (double)fv - fa->delta);
+}
+
 /* MIP picks in float from sample k, the seed's (at ts steps from t0, as
  * for the scan below) first: VLR_MIP_RUN samples a call, each run
  * starting past the blocks its first sample lies in whose bound cannot
@@ -1341,7 +1385,7 @@ static void mip8_march(const vlr_fast *fa, const fray *fr, long k, double ts, fm
          * sample as high, is found as the pick */
         m->ktop = (long)ks;
         m->fv = nextafterf(v, -INFINITY);
-        m->top = opacity_at(f, m->fv);
+        m->top = mip8_bound(fa, m->fv);
     }
     while (k < fr->n) {
         int b[3];
@@ -1357,11 +1401,12 @@ static void mip8_march(const vlr_fast *fa, const fray *fr, long k, double ts, fm
         int valid = fr->n - k < VLR_MIP_RUN ? (int)(fr->n - k) : VLR_MIP_RUN, j;
         if ((j = vlr_scan_max(&sc, k, valid, m->fv, &m->fv)) >= 0) {
             m->ktop = k + j;
-            m->top = opacity_at(f, m->fv);
+            m->top = mip8_bound(fa, m->fv);
         }
         k += valid;
     }
     m->vtop = m->fv;
+    m->top = opacity_at(f, m->vtop);
     if (!(m->top > 0))
         m->ktop = -1;   /* only transparent samples */
 }

@@ -92,7 +92,7 @@ typedef struct fshade {
 
 /* What the float DVR of an object keeps (fast.c makes it once, with its
  * fast path): the opacity as pieces, from knot i on ka[i] + (v - kx[i])
- * ks[i] (ks 0 for a lookup table), below the first knot `below`, at and
+ * ks[i] (a ramp's: model/mapping.c), below the first knot `below`, at and
  * above the last `above`; and the constant shading terms. */
 typedef struct vlr_f8 {
     float kx[VLR_F8_KNOTS], ka[VLR_F8_KNOTS], ks[VLR_F8_KNOTS];

@@ -333,7 +333,10 @@ DVR8 static void shade8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc
                 nh = _mm256_xor_ps(nh, sign);
             }
             __m256 diff = _mm256_mul_ps(_mm256_set1_ps(o->kd), _mm256_max_ps(nl, zero));
-            __m256 spec = _mm256_mul_ps(_mm256_set1_ps(o->ksp), power_ps(_mm256_max_ps(nh, zero), o->ne));
+            /* a zero normal's lane (N 0 there) gets no specular term:
+             * 0^0 would give one */
+            __m256 spec = _mm256_and_ps(
+                _mm256_mul_ps(_mm256_set1_ps(o->ksp), power_ps(_mm256_max_ps(nh, zero), o->ne)), lit);
             for (int i = 0; i < 3; i++)
                 col[i] = _mm256_fmadd_ps(_mm256_set1_ps(ry->rgb[l][i]),
                                          _mm256_fmadd_ps(diff, _mm256_set1_ps(o->c[i]), spec), col[i]);

@@ -54,7 +54,8 @@ typedef struct scene {
     int map;                     /* 0 ramp, 1 lookup, 2 tent (MIP: not monotone),
                                     3 MIP: a ramp flat at 1 above the middle (many
                                     samples of the greatest opacity: the first wins),
-                                    4 DVR: a ramp of nine knots */
+                                    4 DVR: a ramp of nine knots, 5 a steep ramp (too
+                                    steep for the float paths) */
     double step;                 /* 0: 1 */
     int second;                  /* a second object, general, beside the first */
     int ss;                      /* vlSuperSample (0: none) */
@@ -64,12 +65,14 @@ typedef struct scene {
     int ks0;                     /* KS 0 */
     double ne;                   /* N (0: 12, or 7.5 with the point light); < 0: 0 */
     int pfm;                     /* the image as float RGB (fast.pfm), not read back */
+    int plateau;                 /* the data with a flat box (zero gradients) */
 } scene;
 
 /* A blob of a few spheres over an empty background, with a bright slab
  * on one face of the volume (edges matter to the gradient) and
- * deterministic noise; values 0..255. */
-static double density(int i, int j, int k)
+ * deterministic noise; values 0..255.  With `plateau`, a box inside is
+ * 80 throughout: its gradient is 0. */
+static double density(int i, int j, int k, int plateau)
 {
     static const double c[3][4] = {{9, 10, 8, 7}, {20, 14, 12, 6}, {15, 18, 14, 5}};
     double v = 0;
@@ -81,6 +84,8 @@ static double density(int i, int j, int k)
     }
     if (i == X - 1 && j > 4 && j < 18)
         v += 120;
+    if (plateau && i >= 10 && i < 20 && j >= 8 && j < 18 && k >= 6 && k < 16)
+        return 80;
     unsigned h = (unsigned)(i * 73856093u ^ j * 19349663u ^ k * 83492791u);
     v += (h >> 7) % 23;
     return v > 255 ? 255 : v;
@@ -88,18 +93,20 @@ static double density(int i, int j, int k)
 
 static void write_data(void)
 {
-    unsigned char *u = malloc(X * Y * Z), *two = malloc(2 * X * Y * Z);
+    unsigned char *u = malloc(X * Y * Z), *two = malloc(2 * X * Y * Z), *flat = malloc(X * Y * Z);
     float *f = malloc(sizeof *f * X * Y * Z);
     for (int k = 0; k < Z; k++)
         for (int j = 0; j < Y; j++)
             for (int i = 0; i < X; i++) {
-                double v = density(i, j, k);
+                double v = density(i, j, k, 0);
+                flat[(k * Y + j) * X + i] = (unsigned char)density(i, j, k, 1);
                 u[(k * Y + j) * X + i] = (unsigned char)v;
                 two[2 * ((k * Y + j) * X + i)] = (unsigned char)(255 - v);
                 two[2 * ((k * Y + j) * X + i) + 1] = (unsigned char)v;
                 f[(k * Y + j) * X + i] = (float)(v * 0.01 - 0.5);   /* -0.5 .. 2.05 */
             }
     assert_true(rt_write_vlb(vlt_path("fast_u8.vlb"), X, Y, Z, u));
+    assert_true(rt_write_vlb(vlt_path("fast_flat.vlb"), X, Y, Z, flat));
     FILE *fp = fopen(vlt_path("fast_f32.vlb"), "wb");
     assert_non_null(fp);
     fprintf(fp, "VLIB.1\n%d %d %d\n1\nfloat\nlittle\n1 1 1\n-0.5 2.05\n0 1\n", X, Y, Z);
@@ -110,6 +117,7 @@ static void write_data(void)
     fprintf(fp, "VLIB.1\n%d %d %d\n2\nuint8\nlittle\n1 1 1\n0 255\n0 1\n", X, Y, Z);
     assert_int_equal(fwrite(two, 2, X * Y * Z, fp), X * Y * Z);
     assert_int_equal(fclose(fp), 0);
+    free(flat);
     free(two);
     free(u);
     free(f);
@@ -127,6 +135,7 @@ static void mappings(const scene *sc)
     }
     double ramp[] = {a - 1, 0, lo, 0, hi, 0.8, top + 1, 0.8};
     /* nine knots, more than the float DVR takes: up to 0.8 and down to 0.5 by turns */
+    double steep[] = {a - 1, 0, lo, 0, lo + (hi - lo) / 20, 0.8, top + 1, 0.8};
     double zigzag[18] = {a - 1, 0, lo, 0};
     for (int i = 2; i < 9; i++) {
         zigzag[2 * i] = lo + (top + 1 - lo) * (i - 1) / 7;
@@ -137,7 +146,9 @@ static void mappings(const scene *sc)
     double tent[] = {a - 1, 0, lo, 0, (lo + top) / 2, 1, top + 1, 0.2};
     double flat[] = {a - 1, 0, lo, 0, (lo + top) / 2, 1, top + 1, 1};
     double colour[] = {a - 1, 0.2, top + 1, 1};
-    if (sc->mip && sc->map == 2)
+    if (sc->map == 5)
+        vlMapping(1, VL_RAMP, 1, 4, steep);
+    else if (sc->mip && sc->map == 2)
         vlMapping(1, VL_RAMP, 1, 4, tent);
     else if (sc->mip && sc->map == 3)
         vlMapping(1, VL_RAMP, 1, 4, flat);
@@ -219,7 +230,10 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
     vlInit();
     vlScene();
     mappings(sc);
-    const char *file = sc->fdata ? "fast_f32.vlb" : sc->chan2 ? "fast_2ch.vlb" : "fast_u8.vlb";
+    const char *file = sc->fdata     ? "fast_f32.vlb"
+                       : sc->chan2   ? "fast_2ch.vlb"
+                       : sc->plateau ? "fast_flat.vlb"
+                                     : "fast_u8.vlb";
     vlLoad(1, (vlstring)vlt_path(file));
     assert_vlerror(ERR_OK);
     camera(sc);
@@ -367,11 +381,14 @@ static void check(const scene *sc)
      * same bytes; the float DVR and MIP are within 1/255 of the scalar
      * loops, as of the general evaluator */
     assert_true(f_nomap);
-    assert_memory_equal(fast, nomap, W * H * 3);
-    if (paths & (P_F8 | P_M8))
+    if (paths & (P_F8 | P_M8)) {
+        /* float: rounded as the runs of samples fall, which the map moves */
+        assert_true(max_diff(fast, nomap) <= 1);
         assert_true(max_diff(fast, scalar) <= 1);
-    else
+    } else {
+        assert_memory_equal(fast, nomap, W * H * 3);
         assert_memory_equal(fast, scalar, W * H * 3);
+    }
     /* four at once: lean DVR of a whole exponent on uint8 trilinear data,
      * where the processor has AVX2, and never without the simd paths */
     double ne = exponent(sc);
@@ -381,23 +398,26 @@ static void check(const scene *sc)
     /* eight DVR samples scanned at once: trilinear data whose opacity has
      * a transparent gap, where the processor has AVX2 */
     assert_int_equal(!!(paths & P_SCAN), !sc->mip && !sc->nearest && (paths & P_GAP) && vlr_simd_ok());
-    /* the float DVR: lean DVR shaded in fours whose opacity has at most
-     * eight knots */
-    assert_int_equal(!!(paths & P_F8), lean && sc->map != 4 && vlr_simd_ok());
+    /* the float DVR: lean DVR shaded in fours whose opacity is a ramp of
+     * at most eight knots, not too steep for float values */
+    assert_int_equal(!!(paths & P_F8), lean && (sc->map == 0 || sc->map == 2) && vlr_simd_ok());
     /* MIP picks in float: trilinear data whose opacity rises (no flat
-     * pieces where it is above 0, as the tent and the flat top have) */
+     * pieces where it is above 0, as the tent and the flat top have),
+     * not too steep */
     assert_int_equal(!!(paths & P_M8), sc->mip && !sc->nearest && sc->map != 2 && sc->map != 3 &&
-                                           vlr_simd_ok());
+                                           sc->map != 5 && vlr_simd_ok());
     assert_false(paths_scalar & (P_FOUR | P_SCAN | P_F8 | P_M8));
-    if (sc->lean) {   /* the colours' bits too, not only their bytes */
+    if (sc->lean || sc->mip) {   /* the colours' bits too, not only their bytes */
         size_t n1, n2;
         char *a = float_image(sc, NULL, &n1), *b = float_image(sc, "simd", &n2);
         assert_int_equal(n1, n2);
         double d = float_diff(a, b, n1);
         if (getenv("VLT_VERBOSE"))
             print_error("%s: floats differ by %g\n", sc->name, d);
-        /* float arithmetic: within 1e-5 of the doubles (a byte is 4e-3) */
-        if (paths & P_F8)
+        /* float arithmetic: within 1e-5 of the doubles here (a byte is
+         * 4e-3; render/fast.c's float_ok bounds a float value's effect on
+         * a field by 1/512 for any volume) */
+        if (paths & (P_F8 | P_M8))
             assert_true(d <= 1e-5);
         else
             assert_memory_equal(a, b, n1);
@@ -463,6 +483,9 @@ static void test_dvr_lean(void **state)
     check(SCENE(.name = "dvr lean, lookup table, rotated", .lean = 1, .map = 1,
                 .xform = XF_ROTATED));
     check(SCENE(.name = "dvr lean, nine knots: not in float", .lean = 1, .map = 4));
+    check(SCENE(.name = "dvr lean, steep ramp: not in float", .lean = 1, .map = 5));
+    check(SCENE(.name = "dvr lean, N 0, KS 0.4, zero gradients", .lean = 1, .ne = -1,
+                .plateau = 1));
 }
 
 static void test_mip(void **state)
@@ -481,6 +504,7 @@ static void test_mip(void **state)
                 .xform = XF_FLIPAXIS));
     check(SCENE(.name = "mip beside a general object", .mip = 1, .second = 1,
                 .unlit = 1));
+    check(SCENE(.name = "mip steep: not in float", .mip = 1, .map = 5));
 }
 
 static void test_threads(void **state)
@@ -493,6 +517,26 @@ static void test_threads(void **state)
     assert_memory_equal(a, b, W * H * 3);
     free(a);
     free(b);
+    /* the float paths too, to the bit: a MIP ray's seed comes from the ray
+     * its thread traced before, and must not change its pick */
+    const scene *fl[] = {SCENE(.name = "threads, float DVR", .lean = 1, .xform = XF_ROTATED),
+                         SCENE(.name = "threads, float MIP", .mip = 1, .xform = XF_ROTATED)};
+    for (int i = 0; i < 2; i++) {
+        scene s = *fl[i];
+        size_t n1, n3;
+        s.pfm = 1;
+        render(&s, NULL, "1", &f1, &paths);
+        assert_true(paths & (P_F8 | P_M8) || !vlr_simd_ok());
+        char *x = vlt_read_file(vlt_path("fast.pfm"), &n1);
+        render(&s, NULL, "3", &f3, &paths);
+        char *y = vlt_read_file(vlt_path("fast.pfm"), &n3);
+        assert_non_null(x);
+        assert_non_null(y);
+        assert_int_equal(n1, n3);
+        assert_memory_equal(x, y, n1);
+        free(x);
+        free(y);
+    }
 }
 
 /* Voxel (i, j, k) of a volume of n voxels a side, x fastest. */
@@ -522,7 +566,7 @@ static void test_clear_cells(void **state)
         for (int k = 0; k < n[2]; k++)
             for (int j = 0; j < n[1]; j++)
                 for (int i = 0; i < n[0]; i++) {
-                    double v = d == nd - 1 ? density(i, j, k)
+                    double v = d == nd - 1 ? density(i, j, k, 0)
                                            : (i * 7 + j * 13 + k * 29) % 37 + (i % 50 == 3) * 200;
                     u[voxel(n, i, j, k)] = (unsigned char)v;
                 }
