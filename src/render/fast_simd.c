@@ -209,6 +209,40 @@ __attribute__((target("avx2,fma"))) unsigned vlr_scan8_out(const vlr_scan *sc, l
     return ~(unsigned)_mm256_movemask_ps(in) & ((1u << valid) - 1);
 }
 
+/* ---- the inner gradient's voxels ------------------------------------------- */
+
+/* The gradient of a sample in an inner cell (fast.c's GRADIENT: per axis,
+ * four rows of the cell's corners, each u (p[s] - p[-s]) + t (p[2s] -
+ * p[0]), blended across the other two axes) reads twelve rows of four
+ * voxels, x - 1 .. x + 2 of the cell's first voxel: one 32-bit gather
+ * each, the voxels its bytes 0 .. 3.  Rows 0 .. 7 are y = (r & 3) - 1 at
+ * z = r >> 2; rows 8, 9 z = -1 and 10, 11 z = 2, at y = 0, 1: the (y, z)
+ * offsets below.  Both widths (vlr_shade4's doubles, vlr_dvr8's floats)
+ * take these tables. */
+static const signed char grad_row[12][2] = {{-1, 0}, {0, 0}, {1, 0}, {2, 0}, {-1, 1}, {0, 1},
+                                            {1, 1},  {2, 1}, {0, -1}, {1, -1}, {0, 2}, {1, 2}};
+
+/* Row ra's byte ba less row rb's byte bb. */
+typedef struct gdiff {
+    unsigned char ra, ba, rb, bb;
+} gdiff;
+
+/* Per axis and row of corners, its two differences (the first weighted
+ * by u, the second by t): along x the rows (y, z) = (0, 0), (1, 0),
+ * (0, 1), (1, 1) of the cell; along y and z the corners (x, z), (x, y)
+ * taken the same way. */
+static const gdiff grad_diff[3][4][2] = {
+    {{{1, 2, 1, 0}, {1, 3, 1, 1}}, {{2, 2, 2, 0}, {2, 3, 2, 1}},
+     {{5, 2, 5, 0}, {5, 3, 5, 1}}, {{6, 2, 6, 0}, {6, 3, 6, 1}}},
+    {{{2, 1, 0, 1}, {3, 1, 1, 1}}, {{2, 2, 0, 2}, {3, 2, 1, 2}},
+     {{6, 1, 4, 1}, {7, 1, 5, 1}}, {{6, 2, 4, 2}, {7, 2, 5, 2}}},
+    {{{5, 1, 8, 1}, {10, 1, 1, 1}}, {{5, 2, 8, 2}, {10, 2, 1, 2}},
+     {{6, 1, 9, 1}, {11, 1, 2, 1}}, {{6, 2, 9, 2}, {11, 2, 2, 2}}},
+};
+
+/* Per axis, the two axes its rows are blended across: outer, inner. */
+static const unsigned char grad_blend[3][2] = {{2, 1}, {2, 0}, {1, 0}};
+
 /* ---- the float DVR of eight samples --------------------------------------- */
 
 #define DVR8 __attribute__((target("avx2,fma")))
@@ -256,38 +290,34 @@ DVR8 static inline __m256 blend_ps(__m256 a, __m256 d, __m256 b, __m256 c, const
     return _mm256_fmadd_ps(a, lo, _mm256_mul_ps(d, hi));
 }
 
-/* The gradient of eight inner samples placed at pl (vlr_shade4's rows
- * of four bytes, eight lanes wide, in float). */
+/* The gradient of eight inner samples placed at pl (first voxels off):
+ * the rows and differences of grad_row and grad_diff, eight lanes wide,
+ * in float. */
 DVR8 static void gradient8(const vlr_scan *sc, const place8 *pl, __m256i off, __m256 grad[3])
 {
     const int *b = (const int *)(const void *)(sc->u8 - 1);
-    int sy = sc->st[1], sz = sc->st[2];
-    __m256i g[4][2], zl[2], zh[2];
-    for (int j = 0; j < 4; j++)
-        for (int z = 0; z < 2; z++)
-            g[j][z] = _mm256_i32gather_epi32(b, _mm256_add_epi32(off, _mm256_set1_epi32((j - 1) * sy + z * sz)), 1);
-    for (int y = 0; y < 2; y++) {
-        zl[y] = _mm256_i32gather_epi32(b, _mm256_add_epi32(off, _mm256_set1_epi32(y * sy - sz)), 1);
-        zh[y] = _mm256_i32gather_epi32(b, _mm256_add_epi32(off, _mm256_set1_epi32(y * sy + 2 * sz)), 1);
+    __m256i g[12];
+#pragma GCC unroll 12
+    for (int r = 0; r < 12; r++)
+        g[r] = _mm256_i32gather_epi32(
+            b, _mm256_add_epi32(off, _mm256_set1_epi32(grad_row[r][0] * sc->st[1] + grad_row[r][1] * sc->st[2])), 1);
+    __m256 t[3], u[3];
+    for (int a = 0; a < 3; a++) {
+        t[a] = pl->t[a];
+        u[a] = _mm256_sub_ps(_mm256_set1_ps(1), t[a]);
     }
-    __m256 one = _mm256_set1_ps(1), tx = pl->t[0], ty = pl->t[1], tz = pl->t[2];
-    __m256 ux = _mm256_sub_ps(one, tx), uy = _mm256_sub_ps(one, ty), uz = _mm256_sub_ps(one, tz);
-    __m256 r[4];
-    for (int i = 0; i < 4; i++) {
-        __m256i q = g[1 + (i & 1)][i >> 1];
-        r[i] = row_ps(ux, diff_ps(q, 2, q, 0), tx, diff_ps(q, 3, q, 1));
+#pragma GCC unroll 3
+    for (int a = 0; a < 3; a++) {
+        __m256 r[4];
+#pragma GCC unroll 4
+        for (int i = 0; i < 4; i++) {
+            const gdiff *d = grad_diff[a][i];
+            r[i] = row_ps(u[a], diff_ps(g[d[0].ra], d[0].ba, g[d[0].rb], d[0].bb), t[a],
+                          diff_ps(g[d[1].ra], d[1].ba, g[d[1].rb], d[1].bb));
+        }
+        int o = grad_blend[a][0], n = grad_blend[a][1];
+        grad[a] = blend_ps(u[o], t[o], u[n], t[n], r);
     }
-    grad[0] = blend_ps(uz, tz, uy, ty, r);
-    for (int i = 0; i < 4; i++) {
-        int x = 1 + (i & 1), z = i >> 1;
-        r[i] = row_ps(uy, diff_ps(g[2][z], x, g[0][z], x), ty, diff_ps(g[3][z], x, g[1][z], x));
-    }
-    grad[1] = blend_ps(uz, tz, ux, tx, r);
-    for (int i = 0; i < 4; i++) {
-        int x = 1 + (i & 1), y = i >> 1;
-        r[i] = row_ps(uz, diff_ps(g[1 + y][1], x, zl[y], x), tz, diff_ps(zh[y], x, g[1 + y][0], x));
-    }
-    grad[2] = blend_ps(uy, ty, ux, tx, r);
 }
 
 /* x^e for a whole e >= 0 */
@@ -456,43 +486,31 @@ SHADE4 static inline __m256d dot_pd(const __m256d a[3], const double b[3])
     return dot_vv(a, bb);
 }
 
-/* The gradient of four inner samples: fast.c's GRADIENT.  g[j][z] holds,
- * per lane, voxels x = -1 .. 2 of row y = j - 1, z (0, 1) of the cell;
- * zl, zh those of rows z = -1 and z = 2 at y = 0, 1. */
+/* The gradient of four inner samples: fast.c's GRADIENT, from the rows
+ * and differences of grad_row and grad_diff, in its operations' order. */
 SHADE4 static void gradient4(const vlp_fast *f, __m128i off, const __m256d t[3], __m256d grad[3])
 {
     const int *b = (const int *)(const void *)(f->u8 - 1);
     int sy = (int)f->st[1], sz = (int)f->st[2];   /* along x: 1 */
-    __m128i g[4][2], zl[2], zh[2];
-    for (int j = 0; j < 4; j++)
-        for (int z = 0; z < 2; z++)
-            g[j][z] = _mm_i32gather_epi32(b, _mm_add_epi32(off, _mm_set1_epi32((j - 1) * sy + z * sz)), 1);
-    for (int y = 0; y < 2; y++) {
-        zl[y] = _mm_i32gather_epi32(b, _mm_add_epi32(off, _mm_set1_epi32(y * sy - sz)), 1);
-        zh[y] = _mm_i32gather_epi32(b, _mm_add_epi32(off, _mm_set1_epi32(y * sy + 2 * sz)), 1);
+    __m128i g[12];
+#pragma GCC unroll 12
+    for (int r = 0; r < 12; r++)
+        g[r] = _mm_i32gather_epi32(b, _mm_add_epi32(off, _mm_set1_epi32(grad_row[r][0] * sy + grad_row[r][1] * sz)), 1);
+    __m256d u[3];
+    for (int a = 0; a < 3; a++)
+        u[a] = _mm256_sub_pd(_mm256_set1_pd(1), t[a]);
+#pragma GCC unroll 3
+    for (int a = 0; a < 3; a++) {
+        __m256d r[4];
+#pragma GCC unroll 4
+        for (int i = 0; i < 4; i++) {
+            const gdiff *d = grad_diff[a][i];
+            r[i] = row_pd(u[a], diff_pd(g[d[0].ra], d[0].ba, g[d[0].rb], d[0].bb), t[a],
+                          diff_pd(g[d[1].ra], d[1].ba, g[d[1].rb], d[1].bb));
+        }
+        int o = grad_blend[a][0], n = grad_blend[a][1];
+        grad[a] = blend_rows(u[o], t[o], u[n], t[n], r[0], r[1], r[2], r[3]);
     }
-    __m256d one = _mm256_set1_pd(1);
-    __m256d tx = t[0], ty = t[1], tz = t[2];
-    __m256d ux = _mm256_sub_pd(one, tx), uy = _mm256_sub_pd(one, ty), uz = _mm256_sub_pd(one, tz);
-    __m256d r[4];
-    /* along x, rows (y, z) = (0, 0), (1, 0), (0, 1), (1, 1): p[1] - p[-1], p[2] - p[0] */
-    for (int i = 0; i < 4; i++) {
-        __m128i q = g[1 + (i & 1)][i >> 1];
-        r[i] = row_pd(ux, diff_pd(q, 2, q, 0), tx, diff_pd(q, 3, q, 1));
-    }
-    grad[0] = blend_rows(uz, tz, uy, ty, r[0], r[1], r[2], r[3]);
-    /* along y, rows (x, z) = (0, 0), (1, 0), (0, 1), (1, 1) */
-    for (int i = 0; i < 4; i++) {
-        int x = 1 + (i & 1), z = i >> 1;
-        r[i] = row_pd(uy, diff_pd(g[2][z], x, g[0][z], x), ty, diff_pd(g[3][z], x, g[1][z], x));
-    }
-    grad[1] = blend_rows(uz, tz, ux, tx, r[0], r[1], r[2], r[3]);
-    /* along z, rows (x, y) = (0, 0), (1, 0), (0, 1), (1, 1) */
-    for (int i = 0; i < 4; i++) {
-        int x = 1 + (i & 1), y = i >> 1;
-        r[i] = row_pd(uz, diff_pd(g[1 + y][1], x, zl[y], x), tz, diff_pd(zh[y], x, g[1 + y][0], x));
-    }
-    grad[2] = blend_rows(uy, ty, ux, tx, r[0], r[1], r[2], r[3]);
 }
 
 /* x^e for a whole e: vlr_power's repeated squaring. */
