@@ -580,6 +580,20 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
             vm->hi[i] = h > vm->hi[i] ? h : vm->hi[i];
         }
     vmap_sat(vm);
+    /* a window point is affine in the pixel (camera.c), and so are its
+     * voxel coordinates and (u, v): the map of the pixels */
+    double uv[3][2];
+    for (int k = 0; k < 3; k++) {
+        double p[3], x[3];
+        vlr_camera_window(&c->cam, k == 1, k == 2, p);
+        to_voxels(fa, p, x);
+        vmap_uv(vm, x, uv[k]);
+    }
+    for (int i = 0; i < 2; i++) {
+        vm->pix[0][i] = uv[0][i];
+        vm->pix[1][i] = uv[1][i] - uv[0][i];
+        vm->pix[2][i] = uv[2][i] - uv[0][i];
+    }
     fa->vmap = vm;
 }
 
@@ -639,26 +653,21 @@ static ptrdiff_t vmap_cell(const vlr_vmap *vm, const double x[3])
 /* The view's rays through the image rectangle x0 .. x1 x y0 .. y1 (pixel
  * units) are an affine function of the pixel position (camera.c's window
  * point; the origin's shift along the view changes neither u nor v), so
- * their (u, v) lie within the corners' bounding box: a cell more on each
- * side covers the rounding. */
-int vlr_fast_block_misses(const vlr_ctx *c, const vlr_obj *ob, double x0, double y0, double x1,
-                          double y1)
+ * their (u, v) lie within the corners' bounding box, which the map of the
+ * pixels gives: a cell more on each side covers the rounding. */
+int vlr_fast_block_misses(const vlr_obj *ob, double x0, double y0, double x1, double y1)
 {
     const vlr_vmap *vm = ob->fast ? ob->fast->vmap : NULL;
     if (!vm)
         return 0;
-    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-    for (int k = 0; k < 4; k++) {
-        double p[3], x[3], uv[2];
-        vlr_camera_window(&c->cam, k & 1 ? x1 : x0, k & 2 ? y1 : y0, p);
-        to_voxels(ob->fast, p, x);
-        vmap_uv(vm, x, uv);
-        for (int i = 0; i < 2; i++) {
-            if (!isfinite(uv[i]))
-                return 0;
-            lo[i] = uv[i] < lo[i] ? uv[i] : lo[i];
-            hi[i] = uv[i] > hi[i] ? uv[i] : hi[i];
-        }
+    double lo[2], hi[2];
+    for (int i = 0; i < 2; i++) {
+        double a = vm->pix[0][i] + x0 * vm->pix[1][i] + y0 * vm->pix[2][i];
+        double ex = (x1 - x0) * vm->pix[1][i], ey = (y1 - y0) * vm->pix[2][i];
+        lo[i] = a + (ex < 0 ? ex : 0) + (ey < 0 ? ey : 0);
+        hi[i] = a + (ex > 0 ? ex : 0) + (ey > 0 ? ey : 0);
+        if (!isfinite(lo[i]) || !isfinite(hi[i]))
+            return 0;
     }
     double u0 = floor(lo[0]) - 1, u1 = floor(hi[0]) + 1;
     double v0 = floor(lo[1]) - 1, v1 = floor(hi[1]) + 1;

@@ -74,6 +74,8 @@ typedef struct vlr_vmap {
     float *lo, *hi;               /* gu x gv, u fastest */
     uint32_t *sat;                /* (gu + 1) x (gv + 1): at (u, v), how many cells below
                                      both are not empty (a summed-area table) */
+    double pix[3][2];             /* (u, v) of the line through the window at pixel (0, 0),
+                                     and its change a pixel along x and along y */
 } vlr_vmap;
 
 #define VLR_FAST_LIGHTS 8

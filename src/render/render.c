@@ -210,7 +210,7 @@ static int block_empty(const vlr_ctx *c, int x0, int y0, int x1, int y1)
         const double *r = ob->prect;
         if (!(ob->toggles & VL_VISIBLE) || x1 < r[0] || x0 > r[1] || y1 < r[2] || y0 > r[3])
             continue;
-        if (!vlr_fast_block_misses(c, ob, x0, y0, x1, y1))
+        if (!vlr_fast_block_misses(ob, x0, y0, x1, y1))
             return 0;
     }
     return 1;

@@ -177,8 +177,7 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob);
 /* Whether ob's view map says that the view's rays through the image
  * rectangle x0 .. x1 x y0 .. y1 (pixel units) meet nothing visible of
  * it; 0 when it cannot tell (no map). */
-int vlr_fast_block_misses(const vlr_ctx *c, const vlr_obj *ob, double x0, double y0, double x1,
-                          double y1);
+int vlr_fast_block_misses(const vlr_obj *ob, double x0, double y0, double x1, double y1);
 void vlr_fast_free(vlr_obj *ob);
 /* DVR: composite the samples of ray r in [t0, t1] through fast object ob
  * onto rgb, *a (shadow: absorb into *a only), as trace.c's loop would. */
