@@ -581,18 +581,21 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
         }
     vmap_sat(vm);
     /* a window point is affine in the pixel (camera.c), and so are its
-     * voxel coordinates and (u, v): the map of the pixels */
+     * voxel coordinates and (u, v): the map of the pixels, its slopes
+     * taken across the whole image (one pixel apart, the two points of a
+     * far zoomed-out view would agree in most of their digits) */
+    const double ext[3][2] = {{0, 0}, {c->cam.w, 0}, {0, c->cam.h}};
     double uv[3][2];
     for (int k = 0; k < 3; k++) {
         double p[3], x[3];
-        vlr_camera_window(&c->cam, k == 1, k == 2, p);
+        vlr_camera_window(&c->cam, ext[k][0], ext[k][1], p);
         to_voxels(fa, p, x);
         vmap_uv(vm, x, uv[k]);
     }
     for (int i = 0; i < 2; i++) {
         vm->pix[0][i] = uv[0][i];
-        vm->pix[1][i] = uv[1][i] - uv[0][i];
-        vm->pix[2][i] = uv[2][i] - uv[0][i];
+        vm->pix[1][i] = (uv[1][i] - uv[0][i]) / c->cam.w;
+        vm->pix[2][i] = (uv[2][i] - uv[0][i]) / c->cam.h;
     }
     fa->vmap = vm;
 }
@@ -654,7 +657,8 @@ static ptrdiff_t vmap_cell(const vlr_vmap *vm, const double x[3])
  * units) are an affine function of the pixel position (camera.c's window
  * point; the origin's shift along the view changes neither u nor v), so
  * their (u, v) lie within the corners' bounding box, which the map of the
- * pixels gives: a cell more on each side covers the rounding. */
+ * pixels gives: a cell more on each side covers its rounding (and the
+ * rays themselves lie half a sub-pixel inside the rectangle). */
 int vlr_fast_block_misses(const vlr_obj *ob, double x0, double y0, double x1, double y1)
 {
     const vlr_vmap *vm = ob->fast ? ob->fast->vmap : NULL;
