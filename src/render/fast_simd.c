@@ -243,6 +243,23 @@ static const gdiff grad_diff[3][4][2] = {
 /* Per axis, the two axes its rows are blended across: outer, inner. */
 static const unsigned char grad_blend[3][2] = {{2, 1}, {2, 0}, {1, 0}};
 
+/* grad[a] from the gathered rows g and the weights u = 1 - t and t, of
+ * vector type V, with the width's DIFF (two bytes' difference), ROW and
+ * BLEND: the one loop over the tables, unrolled, for both widths. */
+#define GRADIENT_OF_ROWS(V, g, u, t, grad, DIFF, ROW, BLEND)                                 \
+    do {                                                                                      \
+        _Pragma("GCC unroll 3") for (int a_ = 0; a_ < 3; a_++) {                              \
+            V r_[4];                                                                          \
+            _Pragma("GCC unroll 4") for (int i_ = 0; i_ < 4; i_++) {                          \
+                const gdiff *d_ = grad_diff[a_][i_];                                          \
+                r_[i_] = ROW(u[a_], DIFF(g[d_[0].ra], d_[0].ba, g[d_[0].rb], d_[0].bb), t[a_], \
+                             DIFF(g[d_[1].ra], d_[1].ba, g[d_[1].rb], d_[1].bb));             \
+            }                                                                                 \
+            int o_ = grad_blend[a_][0], n_ = grad_blend[a_][1];                               \
+            grad[a_] = BLEND(u[o_], t[o_], u[n_], t[n_], r_);                                 \
+        }                                                                                     \
+    } while (0)
+
 /* ---- the float DVR of eight samples --------------------------------------- */
 
 #define DVR8 __attribute__((target("avx2,fma")))
@@ -306,18 +323,7 @@ DVR8 static void gradient8(const vlr_scan *sc, const place8 *pl, __m256i off, __
         t[a] = pl->t[a];
         u[a] = _mm256_sub_ps(_mm256_set1_ps(1), t[a]);
     }
-#pragma GCC unroll 3
-    for (int a = 0; a < 3; a++) {
-        __m256 r[4];
-#pragma GCC unroll 4
-        for (int i = 0; i < 4; i++) {
-            const gdiff *d = grad_diff[a][i];
-            r[i] = row_ps(u[a], diff_ps(g[d[0].ra], d[0].ba, g[d[0].rb], d[0].bb), t[a],
-                          diff_ps(g[d[1].ra], d[1].ba, g[d[1].rb], d[1].bb));
-        }
-        int o = grad_blend[a][0], n = grad_blend[a][1];
-        grad[a] = blend_ps(u[o], t[o], u[n], t[n], r);
-    }
+    GRADIENT_OF_ROWS(__m256, g, u, t, grad, diff_ps, row_ps, blend_ps);
 }
 
 /* x^e for a whole e >= 0 */
@@ -464,11 +470,11 @@ SHADE4 static inline __m256d row_pd(__m256d u, __m256d d1, __m256d t, __m256d d2
 }
 
 /* a (b r0 + c r1) + d (b r2 + c r3): how fast.c's GRADIENT combines rows. */
-SHADE4 static inline __m256d blend_rows(__m256d a, __m256d d, __m256d b, __m256d c, __m256d r0,
-                                        __m256d r1, __m256d r2, __m256d r3)
+SHADE4 static inline __m256d blend_rows(__m256d a, __m256d d, __m256d b, __m256d c,
+                                        const __m256d r[4])
 {
-    __m256d lo = _mm256_add_pd(_mm256_mul_pd(b, r0), _mm256_mul_pd(c, r1));
-    __m256d hi = _mm256_add_pd(_mm256_mul_pd(b, r2), _mm256_mul_pd(c, r3));
+    __m256d lo = _mm256_add_pd(_mm256_mul_pd(b, r[0]), _mm256_mul_pd(c, r[1]));
+    __m256d hi = _mm256_add_pd(_mm256_mul_pd(b, r[2]), _mm256_mul_pd(c, r[3]));
     return _mm256_add_pd(_mm256_mul_pd(a, lo), _mm256_mul_pd(d, hi));
 }
 
@@ -499,18 +505,7 @@ SHADE4 static void gradient4(const vlp_fast *f, __m128i off, const __m256d t[3],
     __m256d u[3];
     for (int a = 0; a < 3; a++)
         u[a] = _mm256_sub_pd(_mm256_set1_pd(1), t[a]);
-#pragma GCC unroll 3
-    for (int a = 0; a < 3; a++) {
-        __m256d r[4];
-#pragma GCC unroll 4
-        for (int i = 0; i < 4; i++) {
-            const gdiff *d = grad_diff[a][i];
-            r[i] = row_pd(u[a], diff_pd(g[d[0].ra], d[0].ba, g[d[0].rb], d[0].bb), t[a],
-                          diff_pd(g[d[1].ra], d[1].ba, g[d[1].rb], d[1].bb));
-        }
-        int o = grad_blend[a][0], n = grad_blend[a][1];
-        grad[a] = blend_rows(u[o], t[o], u[n], t[n], r[0], r[1], r[2], r[3]);
-    }
+    GRADIENT_OF_ROWS(__m256d, g, u, t, grad, diff_pd, row_pd, blend_rows);
 }
 
 /* x^e for a whole e: vlr_power's repeated squaring. */
