@@ -207,10 +207,12 @@ static inline double vlr_ambient(const vlr_ctx *c, const double f[VLS_NFIELDS], 
     return f[4] * c->ia[i] * f[1 + i];
 }
 
-/* x^e: repeated squaring for a small whole e (the common exponents), else pow. */
+/* x^e: repeated squaring for a small whole e (the common exponents), else
+ * pow.  The range is tested before the cast: an e outside int's (an
+ * infinite N) may not be cast (fuzz bug 13). */
 static inline double vlr_power(double x, double e)
 {
-    if (e == (int)e && e >= 0 && e <= 64) {
+    if (e >= 0 && e <= 64 && e == (int)e) {
         double r = 1, b = x;
         for (int n = (int)e; n; n >>= 1, b *= b)
             if (n & 1)

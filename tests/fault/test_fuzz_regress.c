@@ -160,6 +160,15 @@ static const uint8_t bug12[] = {
     0x0a, 0x08, 0x08, 0xfe, 0x0b, 0x03, 0x01, 0x01,
 };
 
+/* 13. A lit object whose specular exponent N is infinite: vlr_power cast
+ *     it to int before testing its range (UBSan: inf outside the range of
+ *     int, src/render/trace.h). */
+static const uint8_t bug13[] = {
+    0x00, 0x02, 0x26, 0x01, 0x02, 0x01, 0x01, 0x01, 0x01, 0x01, 0x27, 0x00, 0x29,
+    0x00, 0x13, 0x06, 0x03, 0x03, 0x15, 0x03, 0x03, 0x03, 0x10, 0x0b, 0x03, 0x00,
+    0x00, 0x02, 0x03, 0x01, 0x01, 0x00, 0x09, 0x02, 0x01, 0x04, 0xff, 0x05, 0x11,
+};
+
 static const fz_case cases[] = {
     {"bug 1: vlLoad id + c overflows for the last ids", 1, bug1, sizeof bug1},
     {"bug 2: nested objects cost 2^depth in vls_prepare", 1, bug2, sizeof bug2},
@@ -176,6 +185,7 @@ static const fz_case cases[] = {
     {"bug 10: vlLoad's message on the last ids overflows", 1, bug10, sizeof bug10},
     {"bug 11: stb parsed other bytes than the file's after its probes", 0, bug11, sizeof bug11},
     {"bug 12: a free-form grid flat at 1e150: bins of size 0", 1, bug12, sizeof bug12},
+    {"bug 13: an infinite exponent cast to int", 1, bug13, sizeof bug13},
 };
 
 /* ---- each case in a child process, under a watchdog ----------------------
