@@ -18,9 +18,10 @@
  * bound of 1/255): a lean object's DVR with an opacity of at most
  * VLR_F8_KNOTS knots, eight samples at once (vlr_dvr8), and the MIP pick
  * of an opacity that rises (vlr_scan_max).  They march without the
- * block walk (1. below): at each eight samples they look up the block of
- * the first and leave it, and the cube of blocks around it its leap
- * table gives, when it is transparent (MIP: cannot beat the maximum).
+ * block walk (1. below): at each run of samples (DVR eight, MIP sixteen)
+ * they look up the block of the first and leave it, and the cube of
+ * blocks around it its leap table gives, when it is transparent (MIP:
+ * cannot beat the maximum).
  * Against the double scans, exact samples and walk, one thread: DVR
  * 512^2 34% faster, MIP 512^2 20%.  A lean object's
  * samples (constant fields, directional lights; uint8 trilinear data)
