@@ -1300,10 +1300,6 @@ static inline int cell_clear(const vlp_fast *f, const fsample *fs)
         const fray *fr = p->fr;                                                         \
         vlr_scan sc;                                                                    \
         int simd = !nn && fa->simd_dvr;                                                 \
-        if (!nn && fa->dvr8) {                                                          \
-            dvr8_march(p, k);                                                           \
-            return;                                                                     \
-        }                                                                               \
         if (simd)                                                                       \
             scan_ray(fa, fr, &sc);                                                      \
         long done = k;   /* the scan has taken the samples before it */                 \
@@ -1349,7 +1345,9 @@ void vlr_fast_dvr(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double 
     memset(&p, 0, offsetof(fdvr, own));
     p.c = c, p.ob = ob, p.r = r, p.fr = &fr, p.t0 = t0, p.shadow = shadow, p.rgb = rgb;
     p.acc = *a;
-    if (f->u8)
+    if (ob->fast->dvr8)   /* uint8 trilinear data (shade4_ok) */
+        dvr8_march(&p, k);
+    else if (f->u8)
         (f->nn ? dvr_u8_nn : dvr_u8)(&p, f->u8, k);
     else
         (f->nn ? dvr_f32_nn : dvr_f32)(&p, f->f32, k);
@@ -1477,10 +1475,6 @@ static void mip8_march(const vlr_fast *fa, const fray *fr, long k, double ts, fm
                      fmip *m)                                                           \
     {                                                                                   \
         const vlp_fast *f = fa->pf;                                                     \
-        if (!nn && fa->mip8) {                                                          \
-            mip8_march(fa, fr, k, ts, m);                                               \
-            return;                                                                     \
-        }                                                                               \
         if (ts == ts)                                                                   \
             name##_seed(fa, fr, d, k, ts, m);                                           \
         vlr_scan sc;                                                                    \
@@ -1542,7 +1536,9 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
         return 0;
     /* the seed's depth in steps from t0 (sample i at i + 1/2; NaN: none) */
     double ts = (*pick - t0) / ob->step;
-    if (f->u8)
+    if (fa->mip8)   /* trilinear data (the scan's) */
+        mip8_march(fa, &fr, k, ts, &m);
+    else if (f->u8)
         (f->nn ? mip_u8_nn : mip_u8)(fa, &fr, f->u8, k, ts, &m);
     else
         (f->nn ? mip_f32_nn : mip_f32)(fa, &fr, f->f32, k, ts, &m);
