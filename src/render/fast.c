@@ -227,7 +227,7 @@ static int float_ok(const vlr_fast *fa, int i)
 /* The float DVR's terms (vlr_dvr8), for a lean object shaded in fours
  * whose opacity is a transfer function of the value of at most
  * VLR_F8_KNOTS knots; 0 when it cannot serve the object. */
-static int dvr8_setup(const vlr_obj *ob, vlr_fast *fa)
+static int dvr8_setup(const vlr_ctx *c, const vlr_obj *ob, vlr_fast *fa)
 {
     const vlp_fast *pf = fa->pf;
     const vlp_fnode *on = &pf->nodes[pf->field[0]];
@@ -262,6 +262,12 @@ static int dvr8_setup(const vlr_obj *ob, vlr_fast *fa)
     o->ksp = (float)fa->f[6];
     o->ne = fa->f[7] > 0 ? (int)fa->f[7] : 0;   /* whole, <= 64: shade4_ok */
     o->flip = (ob->toggles & VL_FLIPNORMALS) != 0;
+    o->n_lights = c->n_lights;
+    for (int l = 0; l < c->n_lights; l++)
+        for (int i = 0; i < 3; i++) {
+            o->L[l][i] = (float)c->lights[l].l[i];
+            o->rgb[l][i] = c->lights[l].rgb[i];
+        }
     return 1;
 }
 
@@ -307,7 +313,7 @@ void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
     scan_setup(fa);
     dvr_gap(fa, ob->type == VL_DVR);
     fa->shade4 = shade4_ok(fa);
-    fa->dvr8 = dvr8_setup(ob, fa);
+    fa->dvr8 = dvr8_setup(c, ob, fa);
     /* in float, a MIP pick needs values of different opacities (rises);
      * its opacity and colour (vlr_fast_mip: fields 0 to 4) come from its
      * float value */
@@ -492,18 +498,13 @@ static void fshade_make(const vlr_ctx *c, const vlr_obj *ob, const double d[3], 
         }
 }
 
-/* Shading terms sh in float, for vlr_dvr8, with the lights (made after
- * the objects' fast paths: render.c). */
+/* Shading terms sh in float, for vlr_dvr8. */
 static void f8ray_make(const vlr_ctx *c, const fshade *sh, vlr_f8ray *r)
 {
-    r->n_lights = c->n_lights;
     for (int i = 0; i < 3; i++) {
         r->amb[i] = (float)sh->amb[i];
-        for (int l = 0; l < c->n_lights; l++) {
+        for (int l = 0; l < c->n_lights; l++)
             r->H[l][i] = (float)sh->H[l][i];
-            r->L[l][i] = (float)c->lights[l].l[i];
-            r->rgb[l][i] = c->lights[l].rgb[i];
-        }
     }
 }
 

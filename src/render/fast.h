@@ -105,14 +105,14 @@ typedef struct vlr_f8 {
     float c[3], kd, ksp;          /* colour, diffuse and specular coefficients */
     int ne, flip;                 /* whole exponent; VL_FLIPNORMALS */
     int lo[3], hi[3];             /* a cell is inner when lo <= its corner <= hi */
+    int n_lights;                 /* the (directional) lights: towards each, its colour */
+    float L[VLR_FAST_LIGHTS][3], rgb[VLR_FAST_LIGHTS][3];
 } vlr_f8;
 
-/* A ray's shading terms in float: fshade's ambient term and half
- * vectors, and the (directional) lights. */
+/* A ray's shading terms in float: fshade's ambient term and half vectors. */
 typedef struct vlr_f8ray {
     float amb[3];
-    int n_lights;
-    float H[VLR_FAST_LIGHTS][3], L[VLR_FAST_LIGHTS][3], rgb[VLR_FAST_LIGHTS][3];
+    float H[VLR_FAST_LIGHTS][3];
 } vlr_f8ray;
 
 /* An object's fast path: its program's fast form, and what the view adds

@@ -355,8 +355,8 @@ DVR8 static void shade8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc
         __m256 s = _mm256_div_ps(_mm256_set1_ps(1), _mm256_sqrt_ps(len2));
         for (int i = 0; i < 3; i++)
             N[i] = _mm256_and_ps(_mm256_mul_ps(N[i], s), lit);
-        for (int l = 0; l < ry->n_lights; l++) {
-            const float *L = ry->L[l], *H = ry->H[l];
+        for (int l = 0; l < o->n_lights; l++) {
+            const float *L = o->L[l], *H = ry->H[l];
             __m256 nl = _mm256_fmadd_ps(N[0], _mm256_set1_ps(L[0]),
                                         _mm256_fmadd_ps(N[1], _mm256_set1_ps(L[1]),
                                                         _mm256_mul_ps(N[2], _mm256_set1_ps(L[2]))));
@@ -374,7 +374,7 @@ DVR8 static void shade8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc
             __m256 spec = _mm256_and_ps(
                 _mm256_mul_ps(_mm256_set1_ps(o->ksp), power_ps(_mm256_max_ps(nh, zero), o->ne)), lit);
             for (int i = 0; i < 3; i++)
-                col[i] = _mm256_fmadd_ps(_mm256_set1_ps(ry->rgb[l][i]),
+                col[i] = _mm256_fmadd_ps(_mm256_set1_ps(o->rgb[l][i]),
                                          _mm256_fmadd_ps(diff, _mm256_set1_ps(o->c[i]), spec), col[i]);
         }
     }

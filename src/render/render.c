@@ -75,11 +75,6 @@ int vlr_ctx_init(vlr_ctx *c, const vls_scene *s)
         vlr_ctx_free(c);
         return 0;
     }
-    int reflect = 0;
-    for (int i = 0; i < c->n_objs; i++) {
-        setup_object(c, &c->objs[i], s->objects[i], i);
-        reflect |= c->objs[i].toggles & VL_REFLECTOBJECTS;
-    }
     for (int i = 0; i < c->n_lights; i++) {
         const vls_light *sl = &s->lights[i];
         vlr_light *l = &c->lights[i];
@@ -97,6 +92,12 @@ int vlr_ctx_init(vlr_ctx *c, const vls_scene *s)
     for (int k = 0; k < 3; k++) {
         c->ia[k] = (float)(s->ambient[k] * s->ambient[3]);
         c->bg[k] = (float)s->bg[k];
+    }
+    /* the objects after the lights and ambient: their fast paths keep terms of them */
+    int reflect = 0;
+    for (int i = 0; i < c->n_objs; i++) {
+        setup_object(c, &c->objs[i], s->objects[i], i);
+        reflect |= c->objs[i].toggles & VL_REFLECTOBJECTS;
     }
     c->ray_depth = !reflect ? 0 : s->ray_depth < VLR_MAX_DEPTH ? s->ray_depth : VLR_MAX_DEPTH;
     c->levels = c->ray_depth + 2;
