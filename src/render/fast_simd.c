@@ -136,16 +136,35 @@ __attribute__((target("avx2,fma"))) static __m256 values(const vlr_scan *sc, lon
     return values_at(sc, k, &pl);
 }
 
+/* Lanes 0 .. valid - 1 set: those of a ray's samples (the rest lie past
+ * its end). */
+__attribute__((target("avx2,fma"))) static __m256 live8(int valid)
+{
+    __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    return _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(valid), lane));
+}
+
+/* Samples k .. k + 7 of which `valid` are the ray's: a NaN value gives
+ * opacity 0, never picked, and is -inf, as are lanes past the ray's end. */
+__attribute__((target("avx2,fma"))) static __m256 values_live(const vlr_scan *sc, long k, int valid)
+{
+    __m256 v = values(sc, k), ninf = _mm256_set1_ps(-INFINITY);
+    v = _mm256_blendv_ps(v, ninf, _mm256_cmp_ps(v, v, _CMP_UNORD_Q));
+    return _mm256_blendv_ps(ninf, v, live8(valid));
+}
+
+/* The greatest of the eight, in every lane. */
+__attribute__((target("avx2,fma"))) static __m256 hmax8(__m256 v)
+{
+    __m256 m = _mm256_max_ps(v, _mm256_permute2f128_ps(v, v, 1));
+    m = _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
+    return _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+}
+
 __attribute__((target("avx2,fma"))) unsigned vlr_scan8_min(const vlr_scan *sc, long k, int valid,
                                                            float min, float delta)
 {
-    __m256 v = values(sc, k), ninf = _mm256_set1_ps(-INFINITY);
-    /* a NaN value gives opacity 0, never picked: as -inf it is dropped;
-     * lanes past the ray's end are no samples */
-    v = _mm256_blendv_ps(v, ninf, _mm256_cmp_ps(v, v, _CMP_UNORD_Q));
-    __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(valid), lane);
-    v = _mm256_blendv_ps(ninf, v, _mm256_castsi256_ps(live));
+    __m256 v = values_live(sc, k, valid);
     /* a lane below another by more than the two values' errors (2 delta)
      * has an opacity no greater; where the opacity rises, less, so it is
      * not the pick: m the greatest of the eight.  Where it may be flat, an
@@ -154,9 +173,7 @@ __attribute__((target("avx2,fma"))) unsigned vlr_scan8_min(const vlr_scan *sc, l
      * (the eight moved up a lane, then running maxima over 1, 2, 4). */
     __m256 m;
     if (sc->rises) {
-        m = _mm256_max_ps(v, _mm256_permute2f128_ps(v, v, 1));
-        m = _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
-        m = _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+        m = hmax8(v);
     } else {
         m = up(v, 1, -INFINITY);
         for (int s = 1; s <= 4; s *= 2)
@@ -164,16 +181,6 @@ __attribute__((target("avx2,fma"))) unsigned vlr_scan8_min(const vlr_scan *sc, l
     }
     __m256 thr = _mm256_max_ps(_mm256_sub_ps(m, _mm256_set1_ps(2 * delta)), _mm256_set1_ps(min));
     return (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(v, thr, _CMP_GE_OQ));
-}
-
-/* Samples k .. k + 7 of which `valid` are the ray's, -inf for a NaN
- * value (opacity 0) and past the ray's end. */
-__attribute__((target("avx2,fma"))) static __m256 values_live(const vlr_scan *sc, long k, int valid)
-{
-    __m256 v = values(sc, k), ninf = _mm256_set1_ps(-INFINITY);
-    v = _mm256_blendv_ps(v, ninf, _mm256_cmp_ps(v, v, _CMP_UNORD_Q));
-    __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    return _mm256_blendv_ps(ninf, v, _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(valid), lane)));
 }
 
 __attribute__((target("avx2,fma"))) int vlr_scan_max(const vlr_scan *sc, long k, int valid,
@@ -185,9 +192,7 @@ __attribute__((target("avx2,fma"))) int vlr_scan_max(const vlr_scan *sc, long k,
         v[c] = values_live(sc, k + 8 * c, valid - 8 * c);
         all = _mm256_max_ps(all, v[c]);
     }
-    __m256 m = _mm256_max_ps(all, _mm256_permute2f128_ps(all, all, 1));
-    m = _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
-    m = _mm256_max_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+    __m256 m = hmax8(all);
     float top = _mm256_cvtss_f32(m);
     if (!(top > above))
         return -1;
@@ -326,6 +331,14 @@ DVR8 static void gradient8(const vlr_scan *sc, const place8 *pl, __m256i off, __
     GRADIENT_OF_ROWS(__m256, g, u, t, grad, diff_ps, row_ps, blend_ps);
 }
 
+/* a . b for one b in every lane (fused) */
+DVR8 static inline __m256 dot_ps(const __m256 a[3], const float b[3])
+{
+    return _mm256_fmadd_ps(a[0], _mm256_set1_ps(b[0]),
+                           _mm256_fmadd_ps(a[1], _mm256_set1_ps(b[1]),
+                                           _mm256_mul_ps(a[2], _mm256_set1_ps(b[2]))));
+}
+
 /* x^e for a whole e >= 0 */
 DVR8 static inline __m256 power_ps(__m256 x, int e)
 {
@@ -344,9 +357,7 @@ DVR8 static void shade8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc
     __m256 g[3], N[3], col[3], zero = _mm256_setzero_ps();
     gradient8(sc, pl, off, g);
     for (int i = 0; i < 3; i++) {
-        N[i] = _mm256_fmadd_ps(_mm256_set1_ps(o->nm[i][0]), g[0],
-                               _mm256_fmadd_ps(_mm256_set1_ps(o->nm[i][1]), g[1],
-                                               _mm256_mul_ps(_mm256_set1_ps(o->nm[i][2]), g[2])));
+        N[i] = dot_ps(g, o->nm[i]);
         col[i] = _mm256_set1_ps(ry->amb[i]);
     }
     __m256 len2 = _mm256_fmadd_ps(N[0], N[0], _mm256_fmadd_ps(N[1], N[1], _mm256_mul_ps(N[2], N[2])));
@@ -356,13 +367,7 @@ DVR8 static void shade8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc
         for (int i = 0; i < 3; i++)
             N[i] = _mm256_and_ps(_mm256_mul_ps(N[i], s), lit);
         for (int l = 0; l < o->n_lights; l++) {
-            const float *L = o->L[l], *H = ry->H[l];
-            __m256 nl = _mm256_fmadd_ps(N[0], _mm256_set1_ps(L[0]),
-                                        _mm256_fmadd_ps(N[1], _mm256_set1_ps(L[1]),
-                                                        _mm256_mul_ps(N[2], _mm256_set1_ps(L[2]))));
-            __m256 nh = _mm256_fmadd_ps(N[0], _mm256_set1_ps(H[0]),
-                                        _mm256_fmadd_ps(N[1], _mm256_set1_ps(H[1]),
-                                                        _mm256_mul_ps(N[2], _mm256_set1_ps(H[2]))));
+            __m256 nl = dot_ps(N, o->L[l]), nh = dot_ps(N, ry->H[l]);
             if (o->flip) {   /* N turned round where it faces away from the light */
                 __m256 sign = _mm256_and_ps(_mm256_cmp_ps(nl, zero, _CMP_LT_OQ), _mm256_set1_ps(-0.0f));
                 nl = _mm256_xor_ps(nl, sign);
@@ -393,8 +398,7 @@ DVR8 int vlr_dvr8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc, long
 {
     place8 pl;
     __m256 v = values_at(sc, k, &pl), op = opacity8(o, v);
-    __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    __m256 live = _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(valid), lane));
+    __m256 live = live8(valid);
     unsigned vis = (unsigned)_mm256_movemask_ps(
         _mm256_and_ps(_mm256_cmp_ps(op, _mm256_setzero_ps(), _CMP_GT_OQ), live));
     *edge = 0;
@@ -441,7 +445,7 @@ DVR8 int vlr_dvr8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc, long
         /* lanes not shaded read at an inner cell's place (the volume has
          * one: a lane is inner), their weight 0 */
         __m256i safe = _mm256_set1_epi32(o->lo[0] * sc->st[0] + o->lo[1] * sc->st[1] + o->lo[2] * sc->st[2]);
-        __m256i on = _mm256_and_si256(in, _mm256_cmpgt_epi32(_mm256_set1_epi32(last + 1), lane));
+        __m256i on = _mm256_and_si256(in, _mm256_castps_si256(live8(last + 1)));
         __m256i off = _mm256_blendv_epi8(safe, pl.off, on);
         shade8(o, ry, sc, &pl, off, _mm256_and_ps(w, _mm256_castsi256_ps(on)), rgb);
     }
