@@ -327,13 +327,15 @@ static int max_diff(const unsigned char *a, const unsigned char *b)
     return m;
 }
 
-/* The bytes of sc's float image (malloc'd; n of them) with VL_NOFAST = nofast. */
-static char *float_image(const scene *sc, const char *nofast, size_t *n)
+/* The bytes of sc's float image (malloc'd; n of them) with VL_NOFAST =
+ * nofast on `threads` threads; paths: render()'s. */
+static char *float_image(const scene *sc, const char *nofast, const char *threads, size_t *n,
+                         int *paths)
 {
     scene s = *sc;
     int unused;
     s.pfm = 1;
-    render(&s, nofast, "2", &unused, &unused);
+    render(&s, nofast, threads, &unused, paths);
     char *b = vlt_read_file(vlt_path("fast.pfm"), n);
     assert_non_null(b);
     return b;
@@ -409,7 +411,8 @@ static void check(const scene *sc)
     assert_false(paths_scalar & (P_FOUR | P_SCAN | P_F8 | P_M8));
     if (sc->lean || sc->mip) {   /* the colours' bits too, not only their bytes */
         size_t n1, n2;
-        char *a = float_image(sc, NULL, &n1), *b = float_image(sc, "simd", &n2);
+        char *a = float_image(sc, NULL, "2", &n1, &unused);
+        char *b = float_image(sc, "simd", "2", &n2, &unused);
         assert_int_equal(n1, n2);
         double d = float_diff(a, b, n1);
         if (getenv("VLT_VERBOSE"))
@@ -522,16 +525,10 @@ static void test_threads(void **state)
     const scene *fl[] = {SCENE(.name = "threads, float DVR", .lean = 1, .xform = XF_ROTATED),
                          SCENE(.name = "threads, float MIP", .mip = 1, .xform = XF_ROTATED)};
     for (int i = 0; i < 2; i++) {
-        scene s = *fl[i];
         size_t n1, n3;
-        s.pfm = 1;
-        render(&s, NULL, "1", &f1, &paths);
+        char *x = float_image(fl[i], NULL, "1", &n1, &paths);
         assert_true(paths & (P_F8 | P_M8) || !vlr_simd_ok());
-        char *x = vlt_read_file(vlt_path("fast.pfm"), &n1);
-        render(&s, NULL, "3", &f3, &paths);
-        char *y = vlt_read_file(vlt_path("fast.pfm"), &n3);
-        assert_non_null(x);
-        assert_non_null(y);
+        char *y = float_image(fl[i], NULL, "3", &n3, &paths);
         assert_int_equal(n1, n3);
         assert_memory_equal(x, y, n1);
         free(x);
