@@ -1128,7 +1128,7 @@ typedef struct fdvr {
     vlr_batch b;                  /* shade4: the samples not yet shaded */
     const vlr_f8ray *s8;          /* dvr8: sh in float */
     /* the members vlr_fast_dvr does not zero for each ray: sh and s8 when
-     * they are not the view's, and dvr8's scan of the ray */
+     * they are not the view's, and the ray's scan (dvr8's, the DVR scan's) */
     fshade own;
     vlr_f8ray own8;
     vlr_scan scan;
@@ -1299,10 +1299,9 @@ static inline int cell_clear(const vlp_fast *f, const fsample *fs)
         const vlr_fast *fa = p->ob->fast;                                               \
         const vlp_fast *f = fa->pf;                                                     \
         const fray *fr = p->fr;                                                         \
-        vlr_scan sc;                                                                    \
         int simd = !nn && fa->simd_dvr;                                                 \
         if (simd)                                                                       \
-            scan_ray(fa, fr, &sc);                                                      \
+            scan_ray(fa, fr, &p->scan);                                                 \
         long done = k;   /* the scan has taken the samples before it */                 \
         fwalk w;                                                                        \
         walk_init(&w, fa, fr, k);                                                       \
@@ -1315,7 +1314,7 @@ static inline int cell_clear(const vlp_fast *f, const fsample *fs)
              * (as MIP's): a sample it drops is transparent */                  \
             for (long s = k > done ? k : done; simd && !leap && s < end; s = done) {    \
                 int valid = fr->n - s < 8 ? (int)(fr->n - s) : 8;                       \
-                for (unsigned u = vlr_scan8_out(&sc, s, valid, fa->slo, fa->shi); u; u &= u - 1) \
+                for (unsigned u = vlr_scan8_out(&p->scan, s, valid, fa->slo, fa->shi); u; u &= u - 1) \
                     if (name##_at(p, d, s + __builtin_ctz(u)))                          \
                         return;                                                         \
                 done = s + valid;                                                       \
