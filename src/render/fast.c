@@ -139,6 +139,7 @@ static void scan_setup(vlr_fast *fa)
         sc->dn[a] = (int)fa->st[a];
     }
     sc->u8 = pf->u8;
+    sc->pairs = pf->pairs;
     sc->rises = pf->rises;
     sc->f32 = pf->f32;
     sc->va = (float)pf->va;
