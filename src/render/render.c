@@ -133,7 +133,7 @@ typedef struct image_job {
     size_t bpp;                       /* bytes a pixel */
     vlr_job rect;                 /* the pixels to render (vlWindow) */
     unsigned char miss[16];       /* the bytes of a pixel whose rays all miss (bpp <= 16) */
-    int miss_zero;                /* all of them 0: such pixels are left as they start */
+    int miss_zero;                /* all of them 0 (a row of such pixels is a memset) */
 } image_job;
 
 static double unit(double v) { return v > 0 ? (v < 1 ? v : 1) : 0; }
@@ -225,14 +225,17 @@ static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
             int ex = bx + VLR_BLOCK < x1 ? bx + VLR_BLOCK : x1;
             int ey = by + VLR_BLOCK < y1 ? by + VLR_BLOCK : y1;
             int empty = block_empty(j->c, bx, by, ex, ey);
-            if (empty && j->miss_zero)
-                continue;   /* the image starts zeroed (render_image) */
-            for (int y = by; y < ey; y++)
+            for (int y = by; y < ey; y++) {
+                if (empty && j->miss_zero) {
+                    memset(at(j, bx, y), 0, (size_t)(ex - bx) * j->bpp);
+                    continue;
+                }
                 for (int x = bx; x < ex; x++)
                     if (empty)
                         memcpy(at(j, x, y), j->miss, j->bpp);
                     else
                         pixel(j, w, x, y, 0, at(j, x, y));
+            }
         }
 }
 
@@ -268,7 +271,11 @@ static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
         vlt_skip(1);
         return ERR_INSUFFICIENTMEMORY;
     }
-    unsigned char *px = vl_calloc_lines(n, 1);   /* the workers write it: tiles.c */
+    /* the workers write every pixel of the rectangle they render (tiles.c),
+     * so only a window's image, whose rows go whole to and from slaves,
+     * starts zeroed: zeroing the whole image first was a serial pass over
+     * it (0.2 ms at 512^2, 2% of a two-thread frame) */
+    unsigned char *px = s->has_window ? vl_calloc_lines(n, 1) : vl_malloc_lines(n, 1);
     if (!px) {
         snprintf(why, VLI_WHY, "no memory for a %d x %d image", s->w, s->h);
         vlt_skip(1);

@@ -42,14 +42,27 @@ void *vl_calloc(size_t count, size_t size)
     return calloc(count ? count : 1, size ? size : 1);
 }
 
+/* count x size bytes rounded up to whole lines in *n; 0 on overflow. */
+static int line_bytes(size_t count, size_t size, size_t *n)
+{
+    if (!vl_mul_size(count ? count : 1, size ? size : 1, n) || *n > SIZE_MAX - VL_CACHE_LINE)
+        return 0;
+    *n = (*n + VL_CACHE_LINE - 1) / VL_CACHE_LINE * VL_CACHE_LINE;
+    return 1;
+}
+
+void *vl_malloc_lines(size_t count, size_t size)
+{
+    size_t n;
+    if (should_fail() || !line_bytes(count, size, &n))
+        return NULL;
+    return aligned_alloc(VL_CACHE_LINE, n);
+}
+
 void *vl_calloc_lines(size_t count, size_t size)
 {
     size_t n;
-    if (should_fail() || !vl_mul_size(count ? count : 1, size ? size : 1, &n) ||
-        n > SIZE_MAX - VL_CACHE_LINE)
-        return NULL;
-    n = (n + VL_CACHE_LINE - 1) / VL_CACHE_LINE * VL_CACHE_LINE;
-    void *p = aligned_alloc(VL_CACHE_LINE, n);
+    void *p = line_bytes(count, size, &n) ? vl_malloc_lines(count, size) : NULL;
     if (p)
         memset(p, 0, n);
     return p;

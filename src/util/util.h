@@ -22,6 +22,9 @@ void *vl_calloc(size_t count, size_t size);
  * lies near (their scratch, the image), so that no line is both written
  * and shared (false sharing).  vl_free frees it. */
 void *vl_calloc_lines(size_t count, size_t size);
+/* The same, not zeroed: for what its writers fill whole (the image, whose
+ * zeroing would be a serial pass of its size before the parallel one). */
+void *vl_malloc_lines(size_t count, size_t size);
 void *vl_realloc(void *ptr, size_t size);
 void vl_free(void *ptr);
 char *vl_strdup(const char *s);
