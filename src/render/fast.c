@@ -342,12 +342,20 @@ static void to_voxels(const vlr_fast *fa, const double p[3], double x[3])
     }
 }
 
-/* Where the view's line through voxel point x crosses the map's plane,
- * in cells of the map's grid (vlr_vmap). */
+/* Where the view's line through voxel point x crosses the map's plane
+ * (u, v: voxel units, before the grid is placed). */
+static void line_uv(const vlr_vmap *vm, const double x[3], double uv[2])
+{
+    uv[0] = x[vm->a] - vm->ra * x[vm->m];
+    uv[1] = x[vm->b] - vm->rb * x[vm->m];
+}
+
+/* The same in cells of the map's grid (vlr_vmap). */
 static void vmap_uv(const vlr_vmap *vm, const double x[3], double uv[2])
 {
-    uv[0] = (x[vm->a] - vm->ra * x[vm->m] - vm->u0) * vm->inv_h;
-    uv[1] = (x[vm->b] - vm->rb * x[vm->m] - vm->v0) * vm->inv_h;
+    line_uv(vm, x, uv);
+    uv[0] = (uv[0] - vm->u0) * vm->inv_h;
+    uv[1] = (uv[1] - vm->v0) * vm->inv_h;
 }
 
 /* The units a view map is made of: the fine grid's (DVR, with the cells'
@@ -554,8 +562,35 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     footprint(vm, lo, hi, r);
     vm->u0 = r[0];
     vm->v0 = r[2];
-    vm->h = 2;
-    /* cells of two voxels, or larger for a volume so wide the map would pass 4M */
+    /* a window point is affine in the pixel (camera.c), and so are its
+     * voxel coordinates and (u, v): the lines through the image's corners
+     * (0, 0), (w, 0) and (0, h), and the change of (u, v) a pixel along x
+     * and y (taken across the whole image: one pixel apart, the two
+     * points of a far zoomed-out view would agree in most of their
+     * digits) */
+    const double ext[3][2] = {{0, 0}, {c->cam.w, 0}, {0, c->cam.h}};
+    double uv[3][2], step[2][2];
+    for (int k = 0; k < 3; k++) {
+        double p[3], x[3];
+        vlr_camera_window(&c->cam, ext[k][0], ext[k][1], p);
+        to_voxels(fa, p, x);
+        line_uv(vm, x, uv[k]);
+    }
+    for (int i = 0; i < 2; i++) {
+        step[0][i] = (uv[1][i] - uv[0][i]) / c->cam.w;
+        step[1][i] = (uv[2][i] - uv[0][i]) / c->cam.h;
+    }
+    /* cells about 2.5 pixels wide (the nearest power of two voxels from
+     * 1/2 to 2), or larger for a volume so wide the map would pass 4M: a
+     * ray starts nearer its first visible sample in a finer map, and a
+     * block of the image is more often found empty, but a finer map
+     * takes longer to make.  DVR 512^2 (0.39 voxel a pixel) runs 6%
+     * faster with cells of 1 than of 2; 256^2 and 128^2 as fast with 2
+     * as with 1, 1024^2 3% faster with 1/2. */
+    double spacing = fmax(hypot(step[0][0], step[0][1]), hypot(step[1][0], step[1][1]));
+    vm->h = 0.5;
+    while (vm->h < 2 && vm->h * 1.4142 < 2.5 * spacing)
+        vm->h *= 2;
     while ((r[1] - r[0]) / vm->h * ((r[3] - r[2]) / vm->h) > (double)(1 << 22))
         vm->h *= 2;
     vm->inv_h = 1 / vm->h;
@@ -583,22 +618,12 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
             vm->hi[i] = h > vm->hi[i] ? h : vm->hi[i];
         }
     vmap_sat(vm);
-    /* a window point is affine in the pixel (camera.c), and so are its
-     * voxel coordinates and (u, v): the map of the pixels, its slopes
-     * taken across the whole image (one pixel apart, the two points of a
-     * far zoomed-out view would agree in most of their digits) */
-    const double ext[3][2] = {{0, 0}, {c->cam.w, 0}, {0, c->cam.h}};
-    double uv[3][2];
-    for (int k = 0; k < 3; k++) {
-        double p[3], x[3];
-        vlr_camera_window(&c->cam, ext[k][0], ext[k][1], p);
-        to_voxels(fa, p, x);
-        vmap_uv(vm, x, uv[k]);
-    }
+    /* the map of the pixels, in cells */
+    const double org[2] = {vm->u0, vm->v0};
     for (int i = 0; i < 2; i++) {
-        vm->pix[0][i] = uv[0][i];
-        vm->pix[1][i] = (uv[1][i] - uv[0][i]) / c->cam.w;
-        vm->pix[2][i] = (uv[2][i] - uv[0][i]) / c->cam.h;
+        vm->pix[0][i] = (uv[0][i] - org[i]) * vm->inv_h;
+        vm->pix[1][i] = step[0][i] * vm->inv_h;
+        vm->pix[2][i] = step[1][i] * vm->inv_h;
     }
     fa->vmap = vm;
 }
