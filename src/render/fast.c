@@ -290,6 +290,7 @@ void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
     if (!fa)
         return;
     fa->pf = pf;
+    fa->inv_step = 1 / ob->step;
     for (int a = 0; a < 3; a++) {
         int n = pf->dim[a];
         for (int j = 0; j < 4; j++)
@@ -642,8 +643,11 @@ void vlr_fast_free(vlr_obj *ob)
 static int fray_init(fray *fr, const vlr_obj *ob, const vlr_ray *r, double t0, double t1)
 {
     double s = ob->step, p[3];
-    /* as many samples as trace.c's streams take: t0 + (k + 1/2) s < t1 */
-    double m = ceil((t1 - t0) / s - 0.5);
+    /* as many samples as trace.c's streams take: t0 + (k + 1/2) s < t1
+     * (m a first guess, which the loops make exact: by the inverse step, a
+     * multiplication instead of a division on every ray's way in) */
+    const vlr_fast *fa = ob->fast;
+    double m = ceil((t1 - t0) * fa->inv_step - 0.5);
     long n = m > 0 ? (m < 1e15 ? (long)m : (long)1e15) : 0;
     while (n > 0 && !(t0 + ((double)(n - 1) + 0.5) * s < t1))
         n--;
@@ -652,7 +656,6 @@ static int fray_init(fray *fr, const vlr_obj *ob, const vlr_ray *r, double t0, d
     fr->n = n;
     if (!n)
         return 0;
-    const vlr_fast *fa = ob->fast;
     vl_v3_madd(p, r->o, r->d, t0 + 0.5 * s);
     to_voxels(fa, p, fr->xs);
     if (vlr_view_ray(ob, r)) {   /* the view's: made once a frame */
@@ -1153,8 +1156,8 @@ typedef struct fdvr {
     float *rgb, acc;
     vlr_batch b;                  /* shade4: the samples not yet shaded */
     const vlr_f8ray *s8;          /* dvr8: sh in float */
-    /* the members vlr_fast_dvr does not zero for each ray: sh and s8 when
-     * they are not the view's, and the ray's scan (dvr8's, the DVR scan's) */
+    /* sh and s8 when they are not the view's, and the ray's scan (dvr8's,
+     * the DVR scan's) */
     fshade own;
     vlr_f8ray own8;
     vlr_scan scan;
@@ -1367,10 +1370,14 @@ void vlr_fast_dvr(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double 
     long k;
     if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(ob, r, &fr, &k))
         return;
-    fdvr p;   /* own and own8 are made where they are used: not zeroed for each ray */
-    memset(&p, 0, offsetof(fdvr, own));
+    /* the members not set here are written before they are read: zeroing
+     * the state (a 168-byte string store) took a tenth of this function */
+    fdvr p;
     p.c = c, p.ob = ob, p.r = r, p.fr = &fr, p.t0 = t0, p.shadow = shadow, p.rgb = rgb;
     p.acc = *a;
+    p.sh = NULL;
+    p.s8 = NULL;
+    p.b.n = 0;
     if (ob->fast->dvr8)   /* uint8 trilinear data (shade4_ok) */
         dvr8_march(&p, k);
     else if (f->u8)

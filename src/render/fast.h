@@ -121,6 +121,7 @@ typedef struct vlr_f8ray {
 typedef struct vlr_fast {
     const vlp_fast *pf;
     double w2v[3][4];             /* world point -> voxel coordinates (voxel i at i) */
+    double inv_step;              /* 1 / the object's step */
     double nm[3][3];              /* the gradient (fast.c) -> world normal N = -grad */
     int konst;                    /* every field shading reads is constant: in f */
     int lean;                     /* konst, lit, a normal, directional lights only */
