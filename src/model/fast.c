@@ -486,14 +486,24 @@ static int shape(const vls_object *o, vlp_fast *f, const vlp_op **dop, int *norm
 
 /* ---- tables ------------------------------------------------------------------- */
 
-/* Slab k of the pair copy, from the copy (any thread). */
+/* Slab k of the pair copy, from the copy (any thread): row by row, each
+ * row's voxels interleaved with the next row's (the calloc'd zeros after
+ * the last). */
 static void pair_slab(void *ctx, int k)
 {
     vlp_fast *f = ctx;
-    size_t X = (size_t)f->dim[0], Y = (size_t)f->dim[1], n = (size_t)k * X * Y;
-    for (size_t m = 0; m < X * Y; m++) {
-        f->pairs[2 * (n + m)] = f->u8[n + m];
-        f->pairs[2 * (n + m) + 1] = m + X < X * Y ? f->u8[n + m + X] : 0;
+    size_t X = (size_t)f->dim[0], Y = (size_t)f->dim[1];
+    for (size_t j = 0; j < Y; j++) {
+        const uint8_t *a = f->u8 + ((size_t)k * Y + j) * X, *b = a + X;
+        uint8_t *d = f->pairs + 2 * ((size_t)k * Y + j) * X;
+        if (j + 1 == Y)
+            for (size_t i = 0; i < X; i++)
+                d[2 * i] = a[i];
+        else
+            for (size_t i = 0; i < X; i++) {
+                d[2 * i] = a[i];
+                d[2 * i + 1] = b[i];
+            }
     }
 }
 
