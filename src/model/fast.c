@@ -668,6 +668,35 @@ int vlp_nofast(const char *what)
     return strcmp(off, "simd") != 0 && strcmp(off, "map") != 0;
 }
 
+/* The view map's units as rows of bits (vlp_fast urow): the renderer
+ * finds a row's runs of units that are not empty a word at a time, where
+ * reading them one by one was two thirds of making the map (DVR 256^2:
+ * 0.2 ms a frame). */
+static void unit_rows(vlp_fast *f)
+{
+    memcpy(f->udim, f->fine ? f->fdim : f->bdim, sizeof f->udim);
+    const int *d = f->udim;
+    for (int r = 0; r < 2; r++) {
+        f->uwords[r] = (d[r] + 63) / 64;
+        size_t words = (size_t)d[1 - r] * (size_t)d[2] * (size_t)f->uwords[r];
+        if (!(f->urow[r] = vl_calloc(words, sizeof *f->urow[r]))) {
+            vl_free(f->urow[0]);
+            f->urow[0] = NULL;
+            return;
+        }
+    }
+    size_t n = 0;
+    for (int k = 0; k < d[2]; k++)
+        for (int j = 0; j < d[1]; j++)
+            for (int i = 0; i < d[0]; i++, n++) {
+                if (!(f->fine ? f->fine[n] : f->bmax[n] > 0))
+                    continue;
+                size_t rx = (size_t)k * (size_t)d[1] + (size_t)j, ry = (size_t)k * (size_t)d[0] + (size_t)i;
+                f->urow[0][rx * (size_t)f->uwords[0] + (size_t)(i >> 6)] |= (uint64_t)1 << (i & 63);
+                f->urow[1][ry * (size_t)f->uwords[1] + (size_t)(j >> 6)] |= (uint64_t)1 << (j & 63);
+            }
+}
+
 vlp_fast *vlp_fast_build(const vls_object *o)
 {
     if (vlp_nofast(NULL) || o->parent || o->n_stf || o->n_ffd)
@@ -760,6 +789,7 @@ vlp_fast *vlp_fast_build(const vls_object *o)
         for (size_t n = 0; n < units; n++)
             f->n_fine += f->fine[n];
     }
+    unit_rows(f);
     return f;
 }
 
@@ -772,6 +802,8 @@ void vlp_fast_free(vlp_fast *f)
     vl_free(f->f32);
     vl_free(f->clear);
     vl_free(f->fine);
+    vl_free(f->urow[0]);
+    vl_free(f->urow[1]);
     vl_free(f->bmax);
     for (int l = 1; l < VLP_FAST_LEVELS; l++)
         vl_free(f->lleap[l]);

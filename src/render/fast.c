@@ -359,20 +359,18 @@ static void vmap_uv(const vlr_vmap *vm, const double x[3], double uv[2])
     uv[1] = (uv[1] - vm->v0) * vm->inv_h;
 }
 
-/* The units a view map is made of: the fine grid's (DVR, with the cells'
- * bits: a unit holds a visible sample only where a cell is not clear) or
- * the blocks (one holds one only where its bound is > 0).  A unit of s
- * cells a side holds the samples of [s u, s u + s) per axis (the cell
- * read is the floor of the clamped coordinate, at most the last cell). */
-static const int *unit_dim(const vlp_fast *f) { return f->fine ? f->fdim : f->bdim; }
-
-static int unit_full(const vlp_fast *f, size_t n) { return f->fine ? f->fine[n] : f->bmax[n] > 0; }
+/* The units a view map is made of (model/fast.h's udim, urow): the fine
+ * grid's (DVR, with the cells' bits: a unit holds a visible sample only
+ * where a cell is not clear) or the blocks (one holds one only where its
+ * bound is > 0).  A unit of s cells a side holds the samples of [s u, s u
+ * + s) per axis (the cell read is the floor of the clamped coordinate, at
+ * most the last cell). */
 
 /* The box unit u's samples lie in, with a voxel to spare for rounding;
  * the edge units take what the clamping brings (up to half a voxel out). */
 static void unit_box(const vlp_fast *f, const int u[3], double lo[3], double hi[3])
 {
-    const int *dim = unit_dim(f);
+    const int *dim = f->udim;
     double s = f->fine ? VLP_FAST_FINE : VLP_FAST_BLOCK;
     for (int a = 0; a < 3; a++) {
         lo[a] = u[a] > 0 ? u[a] * s - 1 : -2;
@@ -460,17 +458,44 @@ typedef struct vmap_job {
     size_t cells;
 } vmap_job;
 
+/* The first run of set bits of row (nw words, n bits) at or after bit
+ * *i: its first bit in *a, its last in *b, *i past it; 0 when none is. */
+static int next_run(const uint64_t *row, int nw, int n, int *i, int *a, int *b)
+{
+    int w = *i >> 6;
+    if (w >= nw)
+        return 0;
+    uint64_t x = row[w] & (~(uint64_t)0 << (*i & 63));
+    while (!x) {
+        if (++w == nw)
+            return 0;
+        x = row[w];
+    }
+    *a = 64 * w + __builtin_ctzll(x);
+    if (*a >= n)
+        return 0;   /* past the row's end (its bits are 0 there: never, but never loop) */
+    x = ~row[w] & (~(uint64_t)0 << (*a & 63));   /* the first clear bit after it */
+    while (!x && ++w < nw)
+        x = ~row[w];
+    int e = x ? 64 * w + __builtin_ctzll(x) : 64 * nw;
+    *b = (e < n ? e : n) - 1;
+    *i = *b + 1;
+    return 1;
+}
+
 /* Band b (any thread): its slab's units into its own arrays (vm->lo and
- * vm->hi hold one set a band).  Each run of full units along axis a is
- * one box: a is not m, so the run's footprint is the union of its units'. */
+ * vm->hi hold one set a band).  Each run of full units along axis r (x,
+ * or y when m is x: the axes the rows of bits run along) is one box: r is
+ * not m, so the run's footprint is the union of its units'. */
 static void vmap_band(void *ctx, int band)
 {
     const vmap_job *j = ctx;
     const vlp_fast *f = j->f;
     const vlr_vmap *vm = j->vm;
-    const int *dim = unit_dim(f);
-    int u[3], m = vm->m, A = vm->a, B = vm->b;
-    size_t st[3] = {1, (size_t)dim[0], (size_t)dim[0] * (size_t)dim[1]};
+    const int *dim = f->udim;
+    int u[3], m = vm->m, R = m != 0 ? 0 : 1, O = 3 - m - R, a0, a1;
+    const uint64_t *rows = f->urow[R];
+    int nw = f->uwords[R];
     float *ml = vm->lo + (size_t)band * j->cells, *mh = vm->hi + (size_t)band * j->cells;
     double lo[3], hi[3], end[3], r[4];
     for (size_t i = 0; i < j->cells; i++) {
@@ -478,15 +503,13 @@ static void vmap_band(void *ctx, int band)
         mh[i] = -INFINITY;
     }
     for (u[m] = dim[m] * band / j->bands; u[m] < dim[m] * (band + 1) / j->bands; u[m]++)
-        for (u[B] = 0; u[B] < dim[B]; u[B]++) {
-            u[A] = 0;
-            size_t n = u[0] * st[0] + u[1] * st[1] + u[2] * st[2];
-            for (; u[A] < dim[A]; u[A]++, n += st[A]) {
-                if (!unit_full(f, n))
-                    continue;
+        for (u[O] = 0; u[O] < dim[O]; u[O]++) {
+            /* the row through (u[1 - R], u[2]) */
+            const uint64_t *row = rows + ((size_t)u[2] * (size_t)dim[1 - R] + (size_t)u[1 - R]) * (size_t)nw;
+            for (int i = 0; next_run(row, nw, dim[R], &i, &a0, &a1);) {
+                u[R] = a0;
                 unit_box(f, u, lo, hi);
-                for (; u[A] + 1 < dim[A] && unit_full(f, n + st[A]); n += st[A])
-                    u[A]++;
+                u[R] = a1;
                 unit_box(f, u, end, hi);
                 footprint(vm, lo, hi, r);
                 fill(vm, ml, mh, r, lo[m], hi[m]);
@@ -541,10 +564,11 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     if (vlp_nofast("map"))
         return;
     const vlp_fast *f = fa->pf;
-    const int *dim = unit_dim(f);
+    const int *dim = f->udim;
     size_t nu = (size_t)dim[0] * (size_t)dim[1] * (size_t)dim[2];
-    if (nu - (f->fine ? f->n_fine : f->n_blocks) < nu / 4)
-        return;   /* too little to skip to pay for the map (MIP of a noisy scan) */
+    if (!f->urow[0] || !f->urow[1] || nu - (f->fine ? f->n_fine : f->n_blocks) < nu / 4)
+        return;   /* no memory for the rows, or too little to skip to pay for the map
+                     (MIP of a noisy scan) */
     vlr_vmap *vm = vl_calloc(1, sizeof *vm);
     if (!vm)
         return;

@@ -627,6 +627,24 @@ static void test_clear_cells(void **state)
             marked += fine[m];
         }
         assert_int_equal(f->n_fine, marked);
+        /* the view map's rows of bits: the fine units along x and along y,
+         * nothing past a row's end */
+        const int *ud = f->udim;
+        assert_memory_equal(ud, f->fdim, sizeof f->fdim);
+        for (int r = 0; r < 2; r++) {
+            assert_non_null(f->urow[r]);
+            for (int k = 0; k < ud[2]; k++)
+                for (int o = 0; o < ud[1 - r]; o++)
+                    for (int i = 0; i < 64 * f->uwords[r]; i++) {
+                        const uint64_t *row = f->urow[r] + ((size_t)k * ud[1 - r] + o) * f->uwords[r];
+                        int bit = row[i >> 6] >> (i & 63) & 1;
+                        int x = r ? o : i, y = r ? i : o;
+                        int want = i < ud[r] && fine[((size_t)k * ud[1] + y) * ud[0] + x];
+                        if (bit != want)
+                            fail_msg("%d x %d x %d: row %d (%d %d) bit %d is %d, the fine unit %d", n[0],
+                                     n[1], n[2], r, o, k, i, bit, want);
+                    }
+        }
         free(fine);
         /* each block's bound: the ramp (non-decreasing) at the greatest
          * voxel within a voxel of the block */
