@@ -1601,8 +1601,9 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
         (f->nn ? mip_f32_nn : mip_f32)(fa, &fr, f->f32, k, ts, &m);
     if (m.ktop < 0)
         return 0;
-    for (int i = 1; i <= 4; i++)
-        fv[i] = vlp_fast_node(f, f->field[i], m.vtop);
+    for (int i = 1; i <= 4; i++)   /* fields of one node (R, G and B, often) one call */
+        fv[i] = i > 1 && f->field[i] == f->field[i - 1] ? fv[i - 1]
+                                                         : vlp_fast_node(f, f->field[i], m.vtop);
     vlr_shade_ambient(c, ob, fv, col);
     *best = m.top;
     *tbest = t0 + ((double)m.ktop + 0.5) * ob->step;
