@@ -47,11 +47,7 @@
  * Memory: the copy (at most VLP_FAST_MAX_BYTES), the cell bits (one per
  * cell), the fine grid (a byte per 8 cells) and the block tables; a
  * larger dataset, like a failed allocation, leaves the object to the
- * general evaluator, whose image is the same within 1/255.  Trilinear
- * uint8 data of at most VLP_FAST_PAIRS voxels also gets the pair copy,
- * two bytes a voxel, from which the renderer's float paths read a cell's
- * corners with half the gathers (MIP 512^2 7% faster); without it (no
- * memory, a larger volume) they read the copy.
+ * general evaluator, whose image is the same within 1/255.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -486,27 +482,6 @@ static int shape(const vls_object *o, vlp_fast *f, const vlp_op **dop, int *norm
 
 /* ---- tables ------------------------------------------------------------------- */
 
-/* Slab k of the pair copy, from the copy (any thread): row by row, each
- * row's voxels interleaved with the next row's (the calloc'd zeros after
- * the last). */
-static void pair_slab(void *ctx, int k)
-{
-    vlp_fast *f = ctx;
-    size_t X = (size_t)f->dim[0], Y = (size_t)f->dim[1];
-    for (size_t j = 0; j < Y; j++) {
-        const uint8_t *a = f->u8 + ((size_t)k * Y + j) * X, *b = a + X;
-        uint8_t *d = f->pairs + 2 * ((size_t)k * Y + j) * X;
-        if (j + 1 == Y)
-            for (size_t i = 0; i < X; i++)
-                d[2 * i] = a[i];
-        else
-            for (size_t i = 0; i < X; i++) {
-                d[2 * i] = a[i];
-                d[2 * i + 1] = b[i];
-            }
-    }
-}
-
 /* Slab k of the copy of the voxels (any thread). */
 static void copy_slab(void *ctx, int k)
 {
@@ -750,9 +725,6 @@ vlp_fast *vlp_fast_build(const vls_object *o)
         return NULL;
     }
     vl_parallel_for(s->dim[2], vl_thread_count(), copy_slab, f);
-    if (f->u8 && !f->nn && s->dim[0] > 1 && s->dim[1] > 1 && s->dim[2] > 1 &&
-        voxels <= VLP_FAST_PAIRS && (f->pairs = vl_calloc(2 * voxels + VLP_FAST_PAD, 1)))
-        vl_parallel_for(s->dim[2], vl_thread_count(), pair_slab, f);
     f->smin = INFINITY;
     f->smax = -INFINITY;
     for (int k = 0; k < f->bdim[2]; k++)
@@ -798,7 +770,6 @@ void vlp_fast_free(vlp_fast *f)
     if (!f)
         return;
     vl_free(f->u8);
-    vl_free(f->pairs);
     vl_free(f->f32);
     vl_free(f->clear);
     vl_free(f->fine);

@@ -27,7 +27,6 @@
 #define VLP_FAST_GAPS 4             /* transparent intervals of the opacity kept */
 #define VLP_FAST_FINE 2             /* cells per side of the fine grid */
 #define VLP_FAST_PAD 4              /* bytes after the voxel copy (4-byte reads) */
-#define VLP_FAST_PAIRS ((size_t)1 << 24)   /* voxels the pair copy takes at most (32 MiB) */
 
 enum { VLP_FN_CONST, VLP_FN_VALUE, VLP_FN_MAP };
 
@@ -45,12 +44,6 @@ typedef struct vlp_fast {
     int nn;                         /* nearest neighbour (else trilinear) */
     uint8_t *u8;                    /* uint8 data: a copy of the channel, x fastest,
                                        VLP_FAST_PAD zero bytes after it */
-    uint8_t *pairs;                 /* trilinear uint8 data of two voxels a side or more
-                                       and at most VLP_FAST_PAIRS voxels: per voxel its
-                                       value and the next one's along y (0 in the last
-                                       row), x fastest (render/fast_simd.c: a 32-bit read
-                                       holds a cell's four corners of one z, a 64-bit one
-                                       two rows of four voxels); NULL otherwise */
     float *f32;                     /* other data: a float copy less base */
     ptrdiff_t st[3];                /* strides of u8 or f32, in elements: 1, X, X Y */
     double va, vb;                  /* v = va + vb * (voxel as stored) */

@@ -91,7 +91,14 @@
  * the MIP scan, a bound per cell (the greatest voxel within a voxel of
  * it) gathered first to drop batches none of whose samples can reach the
  * maximum (3% more instructions, 10% slower: the bound is too loose to
- * drop many, and its gather is paid by every batch).)
+ * drop many, and its gather is paid by every batch); a second copy of
+ * the voxels, each beside its neighbour along y, for the float paths to
+ * read a cell's corners and the inner gradient with half the gathers
+ * (5-7% faster on one thread; on two, with the object made again each
+ * frame as the benchmark does, DVR 256^2 7% and MIP 256^2 11% slower);
+ * the colours of the view's rays' inner samples queued across rays, to be
+ * made eight at once (half the shading calls, no faster: a gather's cost
+ * is its distinct lanes'); the block of a sample placed as an SSE2 pair.)
  *
  * Which objects: DVR objects without refraction, without reflection (no
  * VL_REFLECTOBJECTS, or a specular coefficient that is never > 0) and
@@ -139,7 +146,6 @@ static void scan_setup(vlr_fast *fa)
         sc->dn[a] = (int)fa->st[a];
     }
     sc->u8 = pf->u8;
-    sc->pairs = pf->pairs;
     sc->rises = pf->rises;
     sc->f32 = pf->f32;
     sc->va = (float)pf->va;

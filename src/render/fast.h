@@ -52,7 +52,6 @@ typedef struct vlr_scan {
     int st[3];                    /* strides (elements) */
     int dn[3];                    /* offset of the next voxel, 0 when n = 1 */
     const uint8_t *u8;            /* voxels: one of the two */
-    const uint8_t *pairs;         /* with u8, its pair copy (model/fast.h), or NULL */
     const float *f32;
     float va, vb;                 /* v = va + vb * stored */
     int rises;                    /* model/fast.h: a lower value is never a tie */

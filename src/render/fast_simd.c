@@ -7,12 +7,7 @@
  * The voxels are gathered with 32-bit loads at each corner's offset: for
  * uint8 data one load holds a corner and its neighbour along x (the next
  * byte), so four loads serve the eight corners (the copy ends with
- * VLP_FAST_PAD spare bytes, so a load at the last voxel stays inside);
- * from the pair copy (model/fast.h), which holds each voxel with its
- * neighbour along y, one load holds a cell's four corners of one z, so
- * two serve the eight, and the inner gradient's 32 voxels are six 64-bit
- * loads instead of twelve (MIP 512^2 6-7% faster, DVR 256^2 5%, DVR
- * 512^2 no slower: the copy is twice the voxels' bytes).
+ * VLP_FAST_PAD spare bytes, so a load at the last voxel stays inside).
  * Compiled for AVX2 through function attributes; fast.c calls these only
  * when vlr_simd_ok() says the processor has it.
  *
@@ -79,19 +74,7 @@ __attribute__((target("avx2,fma"))) static __m256 trilinear8(const vlr_scan *sc,
     __m256i o10 = _mm256_add_epi32(off, dy), o01 = _mm256_add_epi32(off, dz);
     __m256i o11 = _mm256_add_epi32(o10, dz);
     __m256 c000, c100, c010, c110, c001, c101, c011, c111;
-    if (sc->pairs) {   /* per z, bytes 0 .. 3: (x, y), (x, y + 1), (x + 1, y), (x + 1, y + 1) */
-        const int *b = (const int *)(const void *)sc->pairs;
-        __m256i m = _mm256_set1_epi32(0xff);
-        __m256i g0 = _mm256_i32gather_epi32(b, off, 2), g1 = _mm256_i32gather_epi32(b, o01, 2);
-        c000 = _mm256_cvtepi32_ps(_mm256_and_si256(g0, m));
-        c010 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(g0, 8), m));
-        c100 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(g0, 16), m));
-        c110 = _mm256_cvtepi32_ps(_mm256_srli_epi32(g0, 24));
-        c001 = _mm256_cvtepi32_ps(_mm256_and_si256(g1, m));
-        c011 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(g1, 8), m));
-        c101 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(g1, 16), m));
-        c111 = _mm256_cvtepi32_ps(_mm256_srli_epi32(g1, 24));
-    } else if (sc->u8) {
+    if (sc->u8) {
         const int *b = (const int *)(const void *)sc->u8;
         __m256i m = _mm256_set1_epi32(0xff);
         __m128i sh = _mm_cvtsi32_si128(8 * sc->dn[0]);
@@ -266,17 +249,16 @@ static const gdiff grad_diff[3][4][2] = {
 static const unsigned char grad_blend[3][2] = {{2, 1}, {2, 0}, {1, 0}};
 
 /* grad[a] from the gathered rows g and the weights u = 1 - t and t, of
- * vector type V, with the width's DIFF (g, row a, its byte, row b, its
- * byte: the two bytes' difference), ROW and BLEND: the one loop over the
- * tables, unrolled, for both widths and both ways of reading the rows. */
+ * vector type V, with the width's DIFF (two bytes' difference), ROW and
+ * BLEND: the one loop over the tables, unrolled, for both widths. */
 #define GRADIENT_OF_ROWS(V, g, u, t, grad, DIFF, ROW, BLEND)                                 \
     do {                                                                                      \
         _Pragma("GCC unroll 3") for (int a_ = 0; a_ < 3; a_++) {                              \
             V r_[4];                                                                          \
             _Pragma("GCC unroll 4") for (int i_ = 0; i_ < 4; i_++) {                          \
                 const gdiff *d_ = grad_diff[a_][i_];                                          \
-                r_[i_] = ROW(u[a_], DIFF(g, d_[0].ra, d_[0].ba, d_[0].rb, d_[0].bb), t[a_],     \
-                             DIFF(g, d_[1].ra, d_[1].ba, d_[1].rb, d_[1].bb));                 \
+                r_[i_] = ROW(u[a_], DIFF(g[d_[0].ra], d_[0].ba, g[d_[0].rb], d_[0].bb), t[a_], \
+                             DIFF(g[d_[1].ra], d_[1].ba, g[d_[1].rb], d_[1].bb));             \
             }                                                                                 \
             int o_ = grad_blend[a_][0], n_ = grad_blend[a_][1];                               \
             grad[a_] = BLEND(u[o_], t[o_], u[n_], t[n_], r_);                                 \
@@ -316,37 +298,6 @@ DVR8 static inline __m256 diff_ps(__m256i ga, int a, __m256i gc, int c)
     return _mm256_cvtepi32_ps(_mm256_sub_epi32(x, y));
 }
 
-/* DIFF of the rows as gathered: row r's voxel b is byte b of g[r]. */
-#define ROWS_DIFF_PS(g, ra, ba, rb, bb) diff_ps((g)[ra], ba, (g)[rb], bb)
-
-/* The rows from the pair copy: rows 2w and 2w + 1 of grad_row (y and y +
- * 1 of one z) are one 64-bit read of four pairs from x - 1, whose low
- * half holds voxels x - 1, x of both rows and its high half x + 1, x + 2;
- * g[2w] are the low halves, g[2w + 1] the high.  Six 64-bit reads a
- * sample instead of twelve 32-bit ones.  The gathers take lanes 0, 1, 4,
- * 5, then 2, 3, 6, 7, so that the shuffles of the halves give the lanes
- * in order. */
-DVR8 static void pair_rows(const vlr_scan *sc, __m256i off, __m256i g[12])
-{
-    const long long *b = (const long long *)(const void *)(sc->pairs - 2);   /* x - 1 */
-    __m256i o = _mm256_permutevar8x32_epi32(off, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
-#pragma GCC unroll 6
-    for (int w = 0; w < 6; w++) {
-        const signed char *yz = grad_row[2 * w];
-        __m256i ow = _mm256_add_epi32(o, _mm256_set1_epi32(yz[0] * sc->st[1] + yz[1] * sc->st[2]));
-        __m256 lo = _mm256_castsi256_ps(_mm256_i32gather_epi64(b, _mm256_castsi256_si128(ow), 2));
-        __m256 hi = _mm256_castsi256_ps(_mm256_i32gather_epi64(b, _mm256_extracti128_si256(ow, 1), 2));
-        g[2 * w] = _mm256_castps_si256(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0)));
-        g[2 * w + 1] = _mm256_castps_si256(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1)));
-    }
-}
-
-/* DIFF of the rows from the pair copy: row r's voxel b (x - 1 + b) is in
- * half b / 2 of its read, pair b % 2, row r % 2 of the pair. */
-#define PAIR_DIFF_PS(g, ra, ba, rb, bb)                                                   \
-    diff_ps((g)[2 * ((ra) >> 1) + ((ba) >> 1)], 2 * ((ba) & 1) + ((ra) & 1),               \
-            (g)[2 * ((rb) >> 1) + ((bb) >> 1)], 2 * ((bb) & 1) + ((rb) & 1))
-
 /* u d1 + t d2 (a row's differences) */
 DVR8 static inline __m256 row_ps(__m256 u, __m256 d1, __m256 t, __m256 d2)
 {
@@ -366,23 +317,18 @@ DVR8 static inline __m256 blend_ps(__m256 a, __m256 d, __m256 b, __m256 c, const
  * in float. */
 DVR8 static void gradient8(const vlr_scan *sc, const place8 *pl, __m256i off, __m256 grad[3])
 {
+    const int *b = (const int *)(const void *)(sc->u8 - 1);
     __m256i g[12];
+#pragma GCC unroll 12
+    for (int r = 0; r < 12; r++)
+        g[r] = _mm256_i32gather_epi32(
+            b, _mm256_add_epi32(off, _mm256_set1_epi32(grad_row[r][0] * sc->st[1] + grad_row[r][1] * sc->st[2])), 1);
     __m256 t[3], u[3];
     for (int a = 0; a < 3; a++) {
         t[a] = pl->t[a];
         u[a] = _mm256_sub_ps(_mm256_set1_ps(1), t[a]);
     }
-    if (sc->pairs) {
-        pair_rows(sc, off, g);
-        GRADIENT_OF_ROWS(__m256, g, u, t, grad, PAIR_DIFF_PS, row_ps, blend_ps);
-        return;
-    }
-    const int *b = (const int *)(const void *)(sc->u8 - 1);
-#pragma GCC unroll 12
-    for (int r = 0; r < 12; r++)
-        g[r] = _mm256_i32gather_epi32(
-            b, _mm256_add_epi32(off, _mm256_set1_epi32(grad_row[r][0] * sc->st[1] + grad_row[r][1] * sc->st[2])), 1);
-    GRADIENT_OF_ROWS(__m256, g, u, t, grad, ROWS_DIFF_PS, row_ps, blend_ps);
+    GRADIENT_OF_ROWS(__m256, g, u, t, grad, diff_ps, row_ps, blend_ps);
 }
 
 /* a . b for one b in every lane (fused) */
@@ -521,8 +467,6 @@ SHADE4 static inline __m256d diff_pd(__m128i ga, int a, __m128i gc, int c)
     return _mm256_cvtepi32_pd(_mm_sub_epi32(x, y));
 }
 
-#define ROWS_DIFF_PD(g, ra, ba, rb, bb) diff_pd((g)[ra], ba, (g)[rb], bb)
-
 /* u d1 + t d2: fast.c's ROW. */
 SHADE4 static inline __m256d row_pd(__m256d u, __m256d d1, __m256d t, __m256d d2)
 {
@@ -565,7 +509,7 @@ SHADE4 static void gradient4(const vlp_fast *f, __m128i off, const __m256d t[3],
     __m256d u[3];
     for (int a = 0; a < 3; a++)
         u[a] = _mm256_sub_pd(_mm256_set1_pd(1), t[a]);
-    GRADIENT_OF_ROWS(__m256d, g, u, t, grad, ROWS_DIFF_PD, row_pd, blend_rows);
+    GRADIENT_OF_ROWS(__m256d, g, u, t, grad, diff_pd, row_pd, blend_rows);
 }
 
 /* x^e for a whole e: vlr_power's repeated squaring. */

@@ -212,9 +212,8 @@ static double exponent(const scene *sc)
 /* What render() saw of the object's fast path: its samples shaded four at
  * once (vlr_shade4), its DVR samples scanned eight at once (vlr_scan8_out),
  * its opacity with a transparent gap, its DVR in float eight samples at
- * once (vlr_dvr8), its MIP picks made in float (vlr_scan_max), its scans
- * reading the pair copy (model/fast.h). */
-enum { P_FOUR = 1, P_SCAN = 2, P_GAP = 4, P_F8 = 8, P_M8 = 16, P_PAIRS = 32 };
+ * once (vlr_dvr8), its MIP picks made in float (vlr_scan_max). */
+enum { P_FOUR = 1, P_SCAN = 2, P_GAP = 4, P_F8 = 8, P_M8 = 16 };
 
 /* Render sc with VL_NOFAST = nofast (NULL: unset) on `threads` threads;
  * the pixels (malloc'd).  fast: whether the object took the fast path;
@@ -293,7 +292,7 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
     *paths = !fa ? 0
                  : (fa->shade4 ? P_FOUR : 0) | (fa->simd_dvr ? P_SCAN : 0) |
                        (fa->pf->n_gap > 0 ? P_GAP : 0) | (fa->dvr8 ? P_F8 : 0) |
-                       (fa->mip8 ? P_M8 : 0) | (fa->scan_ok && fa->scan.pairs ? P_PAIRS : 0);
+                       (fa->mip8 ? P_M8 : 0);
     vlr_ctx_free(&c);
     if (sc->second) {
         vlObject();                              /* general: a field function */
@@ -409,9 +408,7 @@ static void check(const scene *sc)
      * not too steep */
     assert_int_equal(!!(paths & P_M8), sc->mip && !sc->nearest && sc->map != 2 && sc->map != 3 &&
                                            sc->map != 5 && vlr_simd_ok());
-    /* the scans read the pair copy of trilinear uint8 data */
-    assert_int_equal(!!(paths & P_PAIRS), !sc->fdata && !sc->nearest && vlr_simd_ok());
-    assert_false(paths_scalar & (P_FOUR | P_SCAN | P_F8 | P_M8 | P_PAIRS));
+    assert_false(paths_scalar & (P_FOUR | P_SCAN | P_F8 | P_M8));
     if (sc->lean || sc->mip) {   /* the colours' bits too, not only their bytes */
         size_t n1, n2;
         char *a = float_image(sc, NULL, "2", &n1, &unused);
@@ -586,18 +583,6 @@ static void test_clear_cells(void **state)
         assert_non_null(f->clear);
         for (int a = 0; a < 3; a++)
             cd[a] = n[a] > 1 ? n[a] - 1 : 1;
-        /* the pair copy, of volumes two voxels a side or more: each voxel
-         * and the next along y (0 past the last row) */
-        assert_int_equal(f->pairs != NULL, n[0] > 1 && n[1] > 1 && n[2] > 1);
-        for (int k = 0; f->pairs && k < n[2]; k++)
-            for (int j = 0; j < n[1]; j++)
-                for (int i = 0; i < n[0]; i++) {
-                    size_t v = voxel(n, i, j, k);
-                    int next = j + 1 < n[1] ? u[voxel(n, i, j + 1, k)] : 0;
-                    if (f->pairs[2 * v] != u[v] || f->pairs[2 * v + 1] != next)
-                        fail_msg("%d x %d x %d: pair at (%d %d %d) is %d %d, the voxels %d %d", n[0],
-                                 n[1], n[2], i, j, k, f->pairs[2 * v], f->pairs[2 * v + 1], u[v], next);
-                }
         size_t units = (size_t)f->fdim[0] * f->fdim[1] * f->fdim[2], marked = 0;
         unsigned char *fine = calloc(units, 1);
         assert_non_null(fine);
