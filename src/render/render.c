@@ -133,7 +133,7 @@ typedef struct image_job {
     size_t bpp;                       /* bytes a pixel */
     vlr_job rect;                 /* the pixels to render (vlWindow) */
     unsigned char miss[16];       /* the bytes of a pixel whose rays all miss (bpp <= 16) */
-    int miss_zero;                /* all of them 0 (a row of such pixels is a memset) */
+    int miss_zero;                /* all of them 0 (image_tile zeroes its rows first) */
 } image_job;
 
 static double unit(double v) { return v > 0 ? (v < 1 ? v : 1) : 0; }
@@ -220,22 +220,23 @@ static int block_empty(const vlr_ctx *c, int x0, int y0, int x1, int y1)
 static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
 {
     const image_job *j = arg;
+    /* a zero background: the tile's rows zeroed at once (a memset a block
+     * row was 64k calls a 512^2 frame), its empty blocks then left as they are */
+    for (int y = y0; j->miss_zero && y < y1; y++)
+        memset(at(j, x0, y), 0, (size_t)(x1 - x0) * j->bpp);
     for (int by = y0; by < y1; by += VLR_BLOCK)
         for (int bx = x0; bx < x1; bx += VLR_BLOCK) {
             int ex = bx + VLR_BLOCK < x1 ? bx + VLR_BLOCK : x1;
             int ey = by + VLR_BLOCK < y1 ? by + VLR_BLOCK : y1;
             int empty = block_empty(j->c, bx, by, ex, ey);
-            for (int y = by; y < ey; y++) {
-                if (empty && j->miss_zero) {
-                    memset(at(j, bx, y), 0, (size_t)(ex - bx) * j->bpp);
-                    continue;
-                }
+            if (empty && j->miss_zero)
+                continue;
+            for (int y = by; y < ey; y++)
                 for (int x = bx; x < ex; x++)
                     if (empty)
                         memcpy(at(j, x, y), j->miss, j->bpp);
                     else
                         pixel(j, w, x, y, 0, at(j, x, y));
-            }
         }
 }
 
