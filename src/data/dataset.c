@@ -62,12 +62,14 @@ vlenum vld_store_new(vld_store **out, const int dim[3], int k, vlenum type)
     size_t n;
     if (!vld_store_bytes(dim, k, type, &n))
         return ERR_BADPARAMS;
-    void *data = vl_calloc(1, n);
+    void *data = n <= SIZE_MAX - VLD_STORE_PAD ? vl_calloc(1, n + VLD_STORE_PAD) : NULL;
     if (!data)
         return ERR_INSUFFICIENTMEMORY;
     vlenum e = vld_store_wrap(out, dim, k, type, data, n);
     if (e != ERR_OK)
         vl_free(data);
+    else
+        (*out)->pad = VLD_STORE_PAD;
     return e;
 }
 

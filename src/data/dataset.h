@@ -26,8 +26,13 @@ typedef struct vld_store {
     vlenum type;             /* VL_UINT8 ... VL_DOUBLE, native byte order */
     void *data;              /* X*Y*Z*k values */
     size_t bytes;
+    size_t pad;              /* bytes that may be read after the values (what they hold
+                                is no value): a reader of four bytes at a time may then
+                                read the values where they are (model/fast.c) */
     int mapped;              /* data is an mmap of a file (not freed, unmapped; io/raw.c) */
 } vld_store;
+
+#define VLD_STORE_PAD 16     /* vld_store_new's pad */
 
 typedef struct vld_dataset {
     vld_store *store;
@@ -76,14 +81,15 @@ size_t vld_type_size(vlenum type);
  * count is not positive, the type unknown or the product overflows. */
 int vld_store_bytes(const int dim[3], int k, vlenum type, size_t *n);
 
-/* A new store of X*Y*Z*k zeroed values with one reference.  ERR_BADPARAMS
+/* A new store of X*Y*Z*k zeroed values with one reference, VLD_STORE_PAD
+ * bytes of pad after them.  ERR_BADPARAMS
  * for a non-positive dimension or k, an unknown type or a size that
  * overflows size_t; ERR_INSUFFICIENTMEMORY (nothing allocated). */
 vlenum vld_store_new(vld_store **out, const int dim[3], int k, vlenum type);
 
 /* A new store with one reference holding `data`, X*Y*Z*k values of `type`
- * that were allocated with malloc (or vl_malloc): the store owns them and
- * frees them with it.  ERR_BADPARAMS as for vld_store_new and when bytes
+ * that were allocated with malloc (or vl_malloc), no pad: the store owns
+ * them and frees them with it.  ERR_BADPARAMS as for vld_store_new and when bytes
  * is not the size of those values; ERR_INSUFFICIENTMEMORY.  On failure
  * data is left to the caller. */
 vlenum vld_store_wrap(vld_store **out, const int dim[3], int k, vlenum type, void *data,

@@ -130,6 +130,8 @@ static vld_store *map_store(const vli_raw *r, size_t bytes, vlenum *e)
         return NULL;
     }
     s->mapped = 1;
+    /* the mapping's last page is readable to its end (past the file's end: zeros) */
+    s->pad = (page - (bytes + lead) % page) % page;
     return s;
 }
 

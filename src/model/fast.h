@@ -42,8 +42,11 @@ typedef struct vlp_fast {
     const vld_dataset *ds;
     int dim[3];                     /* voxels per axis */
     int nn;                         /* nearest neighbour (else trilinear) */
-    uint8_t *u8;                    /* uint8 data: a copy of the channel, x fastest,
-                                       VLP_FAST_PAD zero bytes after it */
+    const uint8_t *u8;              /* uint8 data: the channel, x fastest, at least
+                                       VLP_FAST_PAD bytes readable after it: the
+                                       dataset's own values when they are one channel
+                                       with that pad (model/fast.c), else u8_own */
+    uint8_t *u8_own;                /* the copy of the channel, or NULL */
     float *f32;                     /* other data: a float copy less base */
     ptrdiff_t st[3];                /* strides of u8 or f32, in elements: 1, X, X Y */
     double va, vb;                  /* v = va + vb * (voxel as stored) */

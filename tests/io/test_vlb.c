@@ -306,6 +306,14 @@ static void test_large_file_mapped(void **state)
     assert_int_equal(d->store->bytes, count);
     assert_memory_equal(d->store->data, data, count);
     assert_true(d->min == 0 && d->max == 255);
+    /* its pad: the rest of the mapping's last page (the values end with the
+     * file), which may be read */
+    struct stat st;
+    assert_int_equal(stat(path, &st), 0);
+    size_t page = (size_t)sysconf(_SC_PAGESIZE);
+    assert_int_equal(d->store->pad, (page - (size_t)st.st_size % page) % page);
+    for (size_t i = 0; i < d->store->pad; i++)
+        assert_int_equal(((const unsigned char *)d->store->data)[count + i], 0);   /* past the file */
     free_all(d, k);
     /* the other byte order is read and swapped, not mapped */
     h.type = VL_UINT16;
@@ -316,6 +324,7 @@ static void test_large_file_mapped(void **state)
     assert_int_equal(vli_vlb_write(path, &h, data, NULL), ERR_OK);
     d = load_ok(path, &k);
     assert_int_equal(d->store->mapped, 0);
+    assert_int_equal(d->store->pad, VLD_STORE_PAD);   /* vld_store_new's */
     assert_memory_equal(d->store->data, data, count);
     free_all(d, k);
     free(data);

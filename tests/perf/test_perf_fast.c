@@ -285,6 +285,13 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
     assert_vlerror(ERR_OK);
     const vls_object *o = vla_g.scene->objects[0];
     *fast = o->an && o->an->fast;
+    const vlp_fast *pf = *fast ? o->an->fast : NULL;
+    if (pf && pf->u8) {   /* one channel with the pad is read where it is, else copied */
+        const vld_store *st = pf->ds->store;
+        int shared = st->k == 1 && st->pad >= VLP_FAST_PAD;
+        assert_int_equal(shared, !sc->chan2);
+        assert_true(shared ? pf->u8 == st->data && !pf->u8_own : pf->u8 == pf->u8_own);
+    }
     vlr_ctx c;   /* the render's view of the object, made as the scene's vlEnd makes it */
     assert_true(vls_prepare(vla_g.scene));
     assert_true(vlr_ctx_init(&c, vla_g.scene));
