@@ -51,8 +51,8 @@
  * of uint8 data whose store has the pad the four-byte reads need (a
  * loaded file's has) is read where it is, not copied: the copy was as
  * large as the dataset, and it was written again each time an object
- * closed (two threads, the canonical scene made each frame: DVR 256^2
- * 2.5% faster, MIP 256^2 4%).
+ * closed (two threads, the canonical scene made each frame: DVR and MIP
+ * 256^2 3-4% faster, DVR 512^2 2%).
  */
 #include <math.h>
 #include <stdlib.h>
