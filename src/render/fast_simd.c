@@ -6,8 +6,9 @@
  *
  * The voxels are gathered with 32-bit loads at each corner's offset: for
  * uint8 data one load holds a corner and its neighbour along x (the next
- * byte), so four loads serve the eight corners (the copy ends with
- * VLP_FAST_PAD spare bytes, so a load at the last voxel stays inside).
+ * byte), so four loads serve the eight corners (the voxels, the dataset's
+ * own or a copy, have VLP_FAST_PAD readable bytes after them, so a load
+ * at the last voxel stays inside: model/fast.h).
  * Compiled for AVX2 through function attributes; fast.c calls these only
  * when vlr_simd_ok() says the processor has it.
  *
