@@ -656,24 +656,23 @@ static void unit_rows(vlp_fast *f)
 {
     memcpy(f->udim, f->fine ? f->fdim : f->bdim, sizeof f->udim);
     const int *d = f->udim;
-    for (int r = 0; r < 2; r++) {
-        f->uwords[r] = (d[r] + 63) / 64;
-        size_t words = (size_t)d[1 - r] * (size_t)d[2] * (size_t)f->uwords[r];
+    size_t units = (size_t)d[0] * (size_t)d[1] * (size_t)d[2], words = units / 64 + 1;
+    for (int r = 0; r < 2; r++)
         if (!(f->urow[r] = vl_calloc(words, sizeof *f->urow[r]))) {
             vl_free(f->urow[0]);
             f->urow[0] = NULL;
             return;
         }
-    }
     size_t n = 0;
     for (int k = 0; k < d[2]; k++)
         for (int j = 0; j < d[1]; j++)
             for (int i = 0; i < d[0]; i++, n++) {
                 if (!(f->fine ? f->fine[n] : f->bmax[n] > 0))
                     continue;
-                size_t rx = (size_t)k * (size_t)d[1] + (size_t)j, ry = (size_t)k * (size_t)d[0] + (size_t)i;
-                f->urow[0][rx * (size_t)f->uwords[0] + (size_t)(i >> 6)] |= (uint64_t)1 << (i & 63);
-                f->urow[1][ry * (size_t)f->uwords[1] + (size_t)(j >> 6)] |= (uint64_t)1 << (j & 63);
+                /* along x the rows are the units' order; along y row x + X z */
+                size_t by = ((size_t)k * (size_t)d[0] + (size_t)i) * (size_t)d[1] + (size_t)j;
+                f->urow[0][n >> 6] |= (uint64_t)1 << (n & 63);
+                f->urow[1][by >> 6] |= (uint64_t)1 << (by & 63);
             }
 }
 

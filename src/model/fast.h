@@ -86,13 +86,12 @@ typedef struct vlp_fast {
     size_t n_fine;                  /* its units that are 1 */
     /* The units of the renderer's view map (the fine grid's with it, else
      * the blocks), udim per axis, as rows of bits, 1 where the unit is not
-     * empty: along x (urow[0], a row per (y, z)) and along y (urow[1], a
-     * row per (x, z)), uwords[r] words a row, unit i of a row its word
-     * i / 64's bit i % 64 (the bits past the row's end 0).  NULL when
-     * memory ran out (the renderer makes no map then). */
+     * empty, one row after another: along x (urow[0], row y + Y z) and
+     * along y (urow[1], row x + X z); unit i of row o is bit o udim[r] + i
+     * (bit b: word b / 64's bit b % 64).  NULL when memory ran out (the
+     * renderer makes no map then). */
     int udim[3];
     uint64_t *urow[2];
-    int uwords[2];
 } vlp_fast;
 
 /* VL_NOFAST (tests): "simd" leaves the fast path without its scans, SSE2

@@ -464,27 +464,30 @@ typedef struct vmap_job {
     size_t cells;
 } vmap_job;
 
-/* The first run of set bits of row (nw words, n bits) at or after bit
- * *i: its first bit in *a, its last in *b, *i past it; 0 when none is. */
-static int next_run(const uint64_t *row, int nw, int n, int *i, int *a, int *b)
+/* The first run of set bits of the row of n bits from bit `row` of bits,
+ * at or after its bit *i: its first bit in *a, its last in *b, *i past
+ * it; 0 when none is.  The rows lie end to end, so a word may hold the
+ * ends of two. */
+static int next_run(const uint64_t *bits, size_t row, int n, int *i, int *a, int *b)
 {
-    int w = *i >> 6;
-    if (w >= nw)
+    size_t p = row + (size_t)*i, end = row + (size_t)n, w = p >> 6;
+    if (p >= end)
         return 0;
-    uint64_t x = row[w] & (~(uint64_t)0 << (*i & 63));
+    uint64_t x = bits[w] & (~(uint64_t)0 << (p & 63));
     while (!x) {
-        if (++w == nw)
+        if (++w << 6 >= end)
             return 0;
-        x = row[w];
+        x = bits[w];
     }
-    *a = 64 * w + __builtin_ctzll(x);
-    if (*a >= n)
-        return 0;   /* past the row's end (its bits are 0 there: never, but never loop) */
-    x = ~row[w] & (~(uint64_t)0 << (*a & 63));   /* the first clear bit after it */
-    while (!x && ++w < nw)
-        x = ~row[w];
-    int e = x ? 64 * w + __builtin_ctzll(x) : 64 * nw;
-    *b = (e < n ? e : n) - 1;
+    size_t s = (w << 6) + (size_t)__builtin_ctzll(x);
+    if (s >= end)
+        return 0;   /* the next row's */
+    x = ~bits[w] & (~(uint64_t)0 << (s & 63));   /* the first clear bit after it */
+    while (!x && ++w << 6 < end)
+        x = ~bits[w];
+    size_t e = x ? (w << 6) + (size_t)__builtin_ctzll(x) : end;
+    *a = (int)(s - row);
+    *b = (int)((e < end ? e : end) - row) - 1;
     *i = *b + 1;
     return 1;
 }
@@ -501,7 +504,6 @@ static void vmap_band(void *ctx, int band)
     const int *dim = f->udim;
     int u[3], m = vm->m, R = m != 0 ? 0 : 1, O = 3 - m - R, a0, a1;
     const uint64_t *rows = f->urow[R];
-    int nw = f->uwords[R];
     float *ml = vm->lo + (size_t)band * j->cells, *mh = vm->hi + (size_t)band * j->cells;
     double lo[3], hi[3], end[3], r[4];
     for (size_t i = 0; i < j->cells; i++) {
@@ -511,8 +513,8 @@ static void vmap_band(void *ctx, int band)
     for (u[m] = dim[m] * band / j->bands; u[m] < dim[m] * (band + 1) / j->bands; u[m]++)
         for (u[O] = 0; u[O] < dim[O]; u[O]++) {
             /* the row through (u[1 - R], u[2]) */
-            const uint64_t *row = rows + ((size_t)u[2] * (size_t)dim[1 - R] + (size_t)u[1 - R]) * (size_t)nw;
-            for (int i = 0; next_run(row, nw, dim[R], &i, &a0, &a1);) {
+            size_t row = ((size_t)u[2] * (size_t)dim[1 - R] + (size_t)u[1 - R]) * (size_t)dim[R];
+            for (int i = 0; next_run(rows, row, dim[R], &i, &a0, &a1);) {
                 u[R] = a0;
                 unit_box(f, u, lo, hi);
                 u[R] = a1;
@@ -621,6 +623,13 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     double spacing = fmax(hypot(step[0][0], step[0][1]), hypot(step[1][0], step[1][1]));
     vm->h = 0.5;
     while (vm->h < 2 && vm->h * 1.4142 < 2.5 * spacing)
+        vm->h *= 2;
+    /* and no finer than a cell for two of the image's pixels (or 16k
+     * cells): the map covers the whole volume, of which a zoomed view
+     * shows a part (16x into 256^3 at 512^2: 23.5 ms a frame with cells
+     * of 1/2 against 2.5 ms with 2, the rays no faster) */
+    double most = fmax(0.5 * c->cam.w * c->cam.h, 1 << 14);
+    while (vm->h < 2 && (r[1] - r[0]) / vm->h * ((r[3] - r[2]) / vm->h) > most)
         vm->h *= 2;
     while ((r[1] - r[0]) / vm->h * ((r[3] - r[2]) / vm->h) > (double)(1 << 22))
         vm->h *= 2;

@@ -66,6 +66,8 @@ typedef struct scene {
     double ne;                   /* N (0: 12, or 7.5 with the point light); < 0: 0 */
     int pfm;                     /* the image as float RGB (fast.pfm), not read back */
     int plateau;                 /* the data with a flat box (zero gradients) */
+    int zoom;                    /* the window that many times smaller (0: 1): the
+                                    view map's cells finer than 2 voxels */
 } scene;
 
 /* A blob of a few spheres over an empty background, with a bright slab
@@ -172,8 +174,9 @@ static void camera(const scene *sc)
         return;
     }
     double d[3] = {0.55, -0.35, 0.76}, n = sqrt(0.55 * 0.55 + 0.35 * 0.35 + 0.76 * 0.76);
+    double side = 46.0 / (sc->zoom ? sc->zoom : 1);
     vlcamera c = {{15 - 80 * d[0] / n, 13 - 80 * d[1] / n, 11 - 80 * d[2] / n}, {15, 13, 11},
-                  {0, 1, 0}, 1, {46, 46}, VL_ORTHOGRAPHIC};
+                  {0, 1, 0}, 1, {side, side}, VL_ORTHOGRAPHIC};
     vlCamera(&c);
 }
 
@@ -212,8 +215,9 @@ static double exponent(const scene *sc)
 /* What render() saw of the object's fast path: its samples shaded four at
  * once (vlr_shade4), its DVR samples scanned eight at once (vlr_scan8_out),
  * its opacity with a transparent gap, its DVR in float eight samples at
- * once (vlr_dvr8), its MIP picks made in float (vlr_scan_max). */
-enum { P_FOUR = 1, P_SCAN = 2, P_GAP = 4, P_F8 = 8, P_M8 = 16 };
+ * once (vlr_dvr8), its MIP picks made in float (vlr_scan_max), a view
+ * map of cells finer than 2 voxels. */
+enum { P_FOUR = 1, P_SCAN = 2, P_GAP = 4, P_F8 = 8, P_M8 = 16, P_FINE = 32 };
 
 /* Render sc with VL_NOFAST = nofast (NULL: unset) on `threads` threads;
  * the pixels (malloc'd).  fast: whether the object took the fast path;
@@ -299,7 +303,7 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
     *paths = !fa ? 0
                  : (fa->shade4 ? P_FOUR : 0) | (fa->simd_dvr ? P_SCAN : 0) |
                        (fa->pf->n_gap > 0 ? P_GAP : 0) | (fa->dvr8 ? P_F8 : 0) |
-                       (fa->mip8 ? P_M8 : 0);
+                       (fa->mip8 ? P_M8 : 0) | (fa->vmap && fa->vmap->h < 2 ? P_FINE : 0);
     vlr_ctx_free(&c);
     if (sc->second) {
         vlObject();                              /* general: a field function */
@@ -416,6 +420,9 @@ static void check(const scene *sc)
     assert_int_equal(!!(paths & P_M8), sc->mip && !sc->nearest && sc->map != 2 && sc->map != 3 &&
                                            sc->map != 5 && vlr_simd_ok());
     assert_false(paths_scalar & (P_FOUR | P_SCAN | P_F8 | P_M8));
+    /* the view map's cells: finer than 2 voxels where a pixel is a quarter
+     * voxel or less (a zoomed orthographic view), 2 here otherwise */
+    assert_int_equal(!!(paths & P_FINE), sc->zoom > 1 && !sc->persp);
     if (sc->lean || sc->mip) {   /* the colours' bits too, not only their bytes */
         size_t n1, n2;
         char *a = float_image(sc, NULL, "2", &n1, &unused);
@@ -446,6 +453,8 @@ static void test_dvr_lit(void **state)
 {
     (void)state;
     check(SCENE(.name = "dvr lit"));
+    check(SCENE(.name = "dvr lit, rotated, zoomed 8x: finer map cells", .zoom = 8,
+                .xform = XF_ROTATED));
     check(SCENE(.name = "dvr lit, rotated, point light", .xform = XF_ROTATED, .point = 1));
     check(SCENE(.name = "dvr lit, mirrored, flipped normal", .xform = XF_MIRRORED, .flip = 1));
     check(SCENE(.name = "dvr lit, flipped axis, perspective", .xform = XF_FLIPAXIS, .persp = 1));
@@ -480,6 +489,7 @@ static void test_dvr_lean(void **state)
 {
     (void)state;
     check(SCENE(.name = "dvr lean", .lean = 1));
+    check(SCENE(.name = "dvr lean, zoomed 4x: finer map cells", .lean = 1, .zoom = 4));
     check(SCENE(.name = "dvr lean, three lights, no flip, rotated", .lean = 1, .lights = 2,
                 .noflip = 1, .xform = XF_ROTATED));
     check(SCENE(.name = "dvr lean, perspective, super-sampled", .lean = 1, .persp = 1, .ss = 2,
@@ -502,6 +512,7 @@ static void test_mip(void **state)
 {
     (void)state;
     check(SCENE(.name = "mip", .mip = 1));
+    check(SCENE(.name = "mip zoomed 4x", .mip = 1, .zoom = 4));
     check(SCENE(.name = "mip super-sampled", .mip = 1, .ss = 2));
     check(SCENE(.name = "mip flat at the top", .mip = 1, .map = 3));
     check(SCENE(.name = "mip flat at the top, rotated", .mip = 1, .map = 3,
@@ -619,19 +630,18 @@ static void test_clear_cells(void **state)
             marked += fine[m];
         }
         assert_int_equal(f->n_fine, marked);
-        /* the view map's rows of bits: the fine units along x and along y,
-         * nothing past a row's end */
+        /* the view map's rows of bits: the fine units along x and along y */
         const int *ud = f->udim;
         assert_memory_equal(ud, f->fdim, sizeof f->fdim);
         for (int r = 0; r < 2; r++) {
             assert_non_null(f->urow[r]);
             for (int k = 0; k < ud[2]; k++)
                 for (int o = 0; o < ud[1 - r]; o++)
-                    for (int i = 0; i < 64 * f->uwords[r]; i++) {
-                        const uint64_t *row = f->urow[r] + ((size_t)k * ud[1 - r] + o) * f->uwords[r];
-                        int bit = row[i >> 6] >> (i & 63) & 1;
+                    for (int i = 0; i < ud[r]; i++) {
+                        size_t b = ((size_t)k * ud[1 - r] + o) * ud[r] + i;
+                        int bit = f->urow[r][b >> 6] >> (b & 63) & 1;
                         int x = r ? o : i, y = r ? i : o;
-                        int want = i < ud[r] && fine[((size_t)k * ud[1] + y) * ud[0] + x];
+                        int want = fine[((size_t)k * ud[1] + y) * ud[0] + x];
                         if (bit != want)
                             fail_msg("%d x %d x %d: row %d (%d %d) bit %d is %d, the fine unit %d", n[0],
                                      n[1], n[2], r, o, k, i, bit, want);
