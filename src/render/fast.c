@@ -510,7 +510,10 @@ static void vmap_band(void *ctx, int band)
         ml[i] = INFINITY;
         mh[i] = -INFINITY;
     }
-    for (u[m] = dim[m] * band / j->bands; u[m] < dim[m] * (band + 1) / j->bands; u[m]++)
+    /* the slab's ends in long long: dim[m] times the band may pass an int */
+    int from = (int)((long long)dim[m] * band / j->bands);
+    int to = (int)((long long)dim[m] * (band + 1) / j->bands);
+    for (u[m] = from; u[m] < to; u[m]++)
         for (u[O] = 0; u[O] < dim[O]; u[O]++) {
             /* the row through (u[1 - R], u[2]) */
             size_t row = ((size_t)u[2] * (size_t)dim[1 - R] + (size_t)u[1 - R]) * (size_t)dim[R];

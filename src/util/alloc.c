@@ -62,8 +62,8 @@ void *vl_malloc_lines(size_t count, size_t size)
 void *vl_calloc_lines(size_t count, size_t size)
 {
     size_t n;
-    void *p = line_bytes(count, size, &n) ? vl_malloc_lines(count, size) : NULL;
-    if (p)
+    void *p = vl_malloc_lines(count, size);   /* NULL when the size overflows */
+    if (p && line_bytes(count, size, &n))
         memset(p, 0, n);
     return p;
 }

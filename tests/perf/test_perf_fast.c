@@ -678,6 +678,76 @@ static void test_clear_cells(void **state)
     }
 }
 
+/* One channel of uint8 data in a file large enough to be mapped (1 MiB
+ * and more) is read where the mapping holds it, its pad the rest of the
+ * mapping's last page (the values are whole pages here, so the pad is a
+ * page less the header): the fast path's image is the general
+ * evaluator's within 1/255. */
+static void test_mapped(void **state)
+{
+    (void)state;
+    enum { MX = 128, MY = 128, MZ = 72 };
+    unsigned char *u = malloc((size_t)MX * MY * MZ);
+    assert_non_null(u);
+    for (int k = 0; k < MZ; k++)
+        for (int j = 0; j < MY; j++)
+            for (int i = 0; i < MX; i++) {
+                double r = sqrt((i - 60.) * (i - 60.) + (j - 70.) * (j - 70.) + (k - 40.) * (k - 40.));
+                u[((size_t)k * MY + j) * MX + i] = (unsigned char)(r < 50 ? 250 - 4 * r : 0);
+            }
+    const char *path = vlt_path("mapped.vlb"), *out = vlt_path("mapped.ppm");
+    assert_true(rt_write_vlb(path, MX, MY, MZ, u));
+    free(u);
+    unsigned char *img[2];
+    for (int g = 0; g < 2; g++) {
+        if (g)
+            setenv("VL_NOFAST", "1", 1);   /* the general evaluator */
+        vlInit();
+        vlScene();
+        double ramp[] = {-1, 0, 25, 0, 120, 0.8, 256, 0.8};
+        vlMapping(1, VL_RAMP, 1, 4, ramp);
+        vlLoad(1, (vlstring)path);
+        assert_vlerror(ERR_OK);
+        vlcamera c = {{64 - 200 * 0.55, 64 + 200 * 0.35, 36 - 200 * 0.76}, {64, 64, 36},
+                      {0, 1, 0}, 1, {190, 190}, VL_ORTHOGRAPHIC};
+        vlCamera(&c);
+        vlImage((vlstring)out, (double)W / H, W, H);
+        vlDirectionalLight(0.3, -0.5, 1, 1, 1, 1, 0.9);
+        vlObject();
+        vlScale(MX, MY, MZ);
+        vlDataset(VL_F, 1, VL_FALSE);
+        vlEstimateNormal();
+        vlMap(VL_O, VL_F, 1, 1);
+        vlSet(VL_R | VL_G | VL_B, 0.9);
+        vlSet(VL_KA, 0.3);
+        vlSet(VL_KD, 0.6);
+        vlEnd();
+        assert_vlerror(ERR_OK);
+        const vls_object *o = vla_g.scene->objects[0];
+        const vlp_fast *f = o->an ? o->an->fast : NULL;
+        assert_int_equal(f != NULL, !g);
+        if (f) {
+            assert_true(f->ds->store->mapped);
+            assert_true(f->ds->store->pad >= VLP_FAST_PAD);
+            assert_true(f->u8 == f->ds->store->data && !f->u8_own);
+        }
+        vlEnd();
+        assert_vlerror(ERR_OK);
+        vlEnd();
+        rt_img im;
+        RT_READ(out, &im);
+        img[g] = im.px;
+    }
+    unsetenv("VL_NOFAST");
+    int seen[256] = {0}, distinct = 0;
+    for (int i = 0; i < W * H * 3; i++)
+        distinct += !seen[img[0][i]]++;
+    assert_true(distinct >= 12);   /* a picture, not a blank */
+    assert_true(max_diff(img[0], img[1]) <= 1);
+    free(img[0]);
+    free(img[1]);
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -740,7 +810,7 @@ int main(void)
         cmocka_unit_test(test_dvr_unlit), cmocka_unit_test(test_dvr_lean),
         cmocka_unit_test(test_mip),
         cmocka_unit_test(test_threads),   cmocka_unit_test(test_clear_cells),
-        cmocka_unit_test(test_gap_ends),
+        cmocka_unit_test(test_gap_ends),  cmocka_unit_test(test_mapped),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
