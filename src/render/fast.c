@@ -265,6 +265,7 @@ static int dvr8_setup(const vlr_ctx *c, const vlr_obj *ob, vlr_fast *fa)
         o->lo[a] = 1;   /* inner(): the cell and a voxel around it inside */
         o->hi[a] = fa->n[a] - 3;
     }
+    o->safe = (int)(pf->st[0] + pf->st[1] + pf->st[2]);   /* cell lo = (1, 1, 1) */
     o->kd = (float)fa->f[5];
     o->ksp = (float)fa->f[6];
     o->ne = fa->f[7] > 0 ? (int)fa->f[7] : 0;   /* whole, <= 64: shade4_ok */

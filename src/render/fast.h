@@ -105,6 +105,8 @@ typedef struct vlr_f8 {
     float c[3], kd, ksp;          /* colour, diffuse and specular coefficients */
     int ne, flip;                 /* whole exponent; VL_FLIPNORMALS */
     int lo[3], hi[3];             /* a cell is inner when lo <= its corner <= hi */
+    int safe;                     /* the first voxel of the inner cell lo, where the
+                                     lanes not shaded read */
     int n_lights;                 /* the (directional) lights: towards each, its colour */
     float L[VLR_FAST_LIGHTS][3], rgb[VLR_FAST_LIGHTS][3];
 } vlr_f8;

@@ -445,9 +445,8 @@ DVR8 int vlr_dvr8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc, long
     if (inner) {
         /* lanes not shaded read at an inner cell's place (the volume has
          * one: a lane is inner), their weight 0 */
-        __m256i safe = _mm256_set1_epi32(o->lo[0] * sc->st[0] + o->lo[1] * sc->st[1] + o->lo[2] * sc->st[2]);
         __m256i on = _mm256_and_si256(in, _mm256_castps_si256(live8(last + 1)));
-        __m256i off = _mm256_blendv_epi8(safe, pl.off, on);
+        __m256i off = _mm256_blendv_epi8(_mm256_set1_epi32(o->safe), pl.off, on);
         shade8(o, ry, sc, &pl, off, _mm256_and_ps(w, _mm256_castsi256_ps(on)), rgb);
     }
     return opaque;
