@@ -366,15 +366,14 @@ static void vmap_uv(const vlr_vmap *vm, const double x[3], double uv[2])
     uv[1] = (uv[1] - vm->v0) * vm->inv_h;
 }
 
-/* The units a view map is made of (model/fast.h's udim, urow): the fine
- * grid's (DVR, with the cells' bits: a unit holds a visible sample only
- * where a cell is not clear) or the blocks (one holds one only where its
- * bound is > 0).  A unit of s cells a side holds the samples of [s u, s u
- * + s) per axis (the cell read is the floor of the clamped coordinate, at
- * most the last cell). */
-
 /* The box unit u's samples lie in, with a voxel to spare for rounding;
- * the edge units take what the clamping brings (up to half a voxel out). */
+ * the edge units take what the clamping brings (up to half a voxel out).
+ * The units a view map is made of (model/fast.h's udim, urow) are the
+ * fine grid's (DVR, with the cells' bits: a unit holds a visible sample
+ * only where a cell is not clear) or the blocks (one holds one only where
+ * its bound is > 0); a unit of s cells a side holds the samples of [s u,
+ * s u + s) per axis (the cell read is the floor of the clamped
+ * coordinate, at most the last cell). */
 static void unit_box(const vlp_fast *f, const int u[3], double lo[3], double hi[3])
 {
     const int *dim = f->udim;
@@ -628,14 +627,12 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     vm->h = 0.5;
     while (vm->h < 2 && vm->h * 1.4142 < 2.5 * spacing)
         vm->h *= 2;
-    /* and no finer than a cell for two of the image's pixels (or 16k
-     * cells): the map covers the whole volume, of which a zoomed view
-     * shows a part (16x into 256^3 at 512^2: 23.5 ms a frame with cells
-     * of 1/2 against 2.5 ms with 2, the rays no faster) */
-    double most = fmax(0.5 * c->cam.w * c->cam.h, 1 << 14);
-    while (vm->h < 2 && (r[1] - r[0]) / vm->h * ((r[3] - r[2]) / vm->h) > most)
-        vm->h *= 2;
-    while ((r[1] - r[0]) / vm->h * ((r[3] - r[2]) / vm->h) > (double)(1 << 22))
+    /* and cells finer than 2 no more than one for two of the image's
+     * pixels (or 16k): the map covers the whole volume, of which a zoomed
+     * view shows a part (16x into 256^3 at 512^2: 23.5 ms a frame with
+     * cells of 1/2 against 2.5 ms with 2, the rays no faster) */
+    double fine = fmin(fmax(0.5 * c->cam.w * c->cam.h, 1 << 14), 1 << 22);
+    while ((r[1] - r[0]) / vm->h * ((r[3] - r[2]) / vm->h) > (vm->h < 2 ? fine : 1 << 22))
         vm->h *= 2;
     vm->inv_h = 1 / vm->h;
     vm->gu = (int)((r[1] - r[0]) / vm->h) + 1;
