@@ -126,6 +126,38 @@ static inline void store3(double d[3], double a, double b, double c)
     d[2] = c;
 }
 
+/* The object-space point q = M^-1 x.  vl_mat_point written out: the
+ * hottest lines (through vl_mat_point and copies, Figure 8.3 at 128^2
+ * took 2442M instructions against 2225M); for an object that is only
+ * scaled and moved, its diagonal: the same bits for a finite x, and for
+ * another the sample is empty either way (a coordinate that is not finite
+ * fails the region test, which a raw sample, a point an STF gave, does
+ * not take: it takes the full product).  5% of Figure 8.3's time. */
+static inline __attribute__((always_inline)) void object_point(const vls_object *o,
+                                                               const double x[3], int raw,
+                                                               double q[3])
+{
+    const double(*m)[4] = o->inv.m;
+    const double x0 = x[0], x1 = x[1], x2 = x[2];
+    if (o->inv_diag && !raw) {
+        q[0] = m[0][0] * x0 + m[0][3];
+        q[1] = m[1][1] * x1 + m[1][3];
+        q[2] = m[2][2] * x2 + m[2][3];
+    } else {
+        q[0] = m[0][0] * x0 + m[0][1] * x1 + m[0][2] * x2 + m[0][3];
+        q[1] = m[1][0] * x0 + m[1][1] * x1 + m[1][2] * x2 + m[1][3];
+        q[2] = m[2][0] * x0 + m[2][1] * x1 + m[2][2] * x2 + m[2][3];
+    }
+}
+
+/* s's points x, q and p = q. */
+static inline void place(vlp_sample *s, const double x[3], const double q[3])
+{
+    store3(s->x, x[0], x[1], x[2]);
+    store3(s->q, q[0], q[1], q[2]);
+    store3(s->p, q[0], q[1], q[2]);
+}
+
 /* Place s at world point x: q and p (p = q for a raw sample); 0 for an
  * empty sample.  Without free-form deformations and spatial transfer
  * functions the chain is p = q and its boundary test is the region test
@@ -133,32 +165,12 @@ static inline void store3(double d[3], double a, double b, double c)
 static inline __attribute__((always_inline)) int locate(vlp_sample *s, const vls_object *o,
                                                         const double x[3], int raw)
 {
+    double q[3];
     sample_init(s, o);
     s->raw = raw;
-    /* vl_mat_point less its copy (x is not q), written out: the hottest
-     * lines (through vl_mat_point and copies, Figure 8.3 at 128^2 takes
-     * 2442M instructions against 2225M); for an object that is only
-     * scaled and moved, its diagonal: the same bits for a finite x, and
-     * for another the sample is empty either way (a coordinate that is
-     * not finite fails the region test, which a raw sample, a point an
-     * STF gave, does not take: it takes the full product).  5% of Figure
-     * 8.3's time. */
-    const double(*m)[4] = o->inv.m;
-    const double x0 = x[0], x1 = x[1], x2 = x[2];
-    double q0, q1, q2;
-    if (o->inv_diag && !raw) {
-        q0 = m[0][0] * x0 + m[0][3];
-        q1 = m[1][1] * x1 + m[1][3];
-        q2 = m[2][2] * x2 + m[2][3];
-    } else {
-        q0 = m[0][0] * x0 + m[0][1] * x1 + m[0][2] * x2 + m[0][3];
-        q1 = m[1][0] * x0 + m[1][1] * x1 + m[1][2] * x2 + m[1][3];
-        q2 = m[2][0] * x0 + m[2][1] * x1 + m[2][2] * x2 + m[2][3];
-    }
-    store3(s->x, x0, x1, x2);
-    store3(s->q, q0, q1, q2);
-    store3(s->p, q0, q1, q2);
-    if (raw || (within_q(q0, q1, q2, o->elo, o->ehi) &&
+    object_point(o, x, raw, q);
+    place(s, x, q);
+    if (raw || (within_q(q[0], q[1], q[2], o->elo, o->ehi) &&
                 ((!o->n_ffd && !o->n_stf) || deform(o, s->q, s->p, s))))
         return 1;
     s->empty = 1;
@@ -217,8 +229,67 @@ int vlp_eval_world(vlp_sample *s, const vls_object *o, const double x[3], int ne
     return eval_world(s, o, x, need);
 }
 
+static inline __attribute__((always_inline)) void call_function(vlp_sample *s, const vlp_op *op);
+
+/* vlp_eval_line for an opacity plan of field functions, maps and
+ * constants only (first_plain), in an object only scaled and moved and
+ * not deformed: the loop of eval_world less what does not change along
+ * the line.  The callback context (place and sample) is set once for the
+ * line instead of around each call, and only the error flag is given back
+ * before each call, so every call starts with its caller's flag as
+ * VLP_CALLBACK has it; a sample resets only what changes between samples;
+ * the other ops run as exec_op.  Figure 8.3, one thread: 1448 ->
+ * 1244 ms a frame. */
+static int eval_line_plain(vlp_sample *s, const vls_object *o, const vlp_line *ln, long *i)
+{
+    const vlp_analysis *an = o->an;
+    const vlp_op *ops = o->ops;
+    const int *list = an->first_ops.op, n = an->first_ops.n;
+    int hit = 0;
+    long k;
+    vla_thread saved;
+    sample_init(s, o);
+    memcpy(&saved, &vla_tls, sizeof saved);
+    vla_tls.place = VLA_FIELDFN;
+    vla_tls.sample = s;
+    for (k = *i;; k++) {
+        double t = ln->t0 + ((double)k + 0.5) * ln->h, x[3], q[3];
+        if (!(t < ln->t1))
+            break;
+        vl_v3_madd(x, ln->o, ln->d, t);
+        object_point(o, x, 0, q);
+        if (!within_q(q[0], q[1], q[2], o->elo, o->ehi))
+            continue;
+        place(s, x, q);
+        memset(s->f, 0, sizeof s->f);
+        vl_v3_set(s->n, 0, 0, 0);
+        s->fsrc = NULL;
+        s->kid_valid = 0;
+        for (int j = 0; j < n; j++) {
+            const vlp_op *op = &ops[s->pc = list[j]];
+            if (op->kind == VLP_FUNCTION) {
+                vla_tls.error = saved.error;
+                call_function(s, op);
+            } else {
+                exec_op(s, op);
+            }
+        }
+        if (s->f[0] > 0) {
+            hit = 1;
+            break;
+        }
+    }
+    memcpy(&vla_tls, &saved, sizeof saved);
+    s->allowed = 0;
+    s->fnp = NULL;
+    *i = k;
+    return hit;
+}
+
 int vlp_eval_line(vlp_sample *s, const vls_object *o, const vlp_line *ln, int need, long *i)
 {
+    if (need == VL_O && o->an && o->an->first_plain && o->inv_diag && !o->n_ffd && !o->n_stf)
+        return eval_line_plain(s, o, ln, i);
     for (long k = *i;; k++) {
         double t = ln->t0 + ((double)k + 0.5) * ln->h, x[3];
         if (!(t < ln->t1)) {
@@ -347,13 +418,22 @@ static void exec_estimate(vlp_sample *s)
     }
 }
 
+/* Field function op's call for s, the thread's callback context already
+ * s's: a copy of p (API.md vlFunction); the commands the function calls
+ * read it, so moving p moves them (chapter 8.6.7) and nothing else. */
+static inline __attribute__((always_inline)) void call_function(vlp_sample *s, const vlp_op *op)
+{
+    vlvector p = {s->p[0], s->p[1], s->p[2]};
+    s->allowed = op->fields;
+    s->filter = op->filter;
+    s->fnp = p;
+    op->fn(p, op->misc);
+}
+
 /* The ops that call the user: a field function inline (most programs run
  * one at every sample), a normal function out of line. */
 static inline void exec_function(vlp_sample *s, const vlp_op *op)
 {
-    /* a copy (API.md vlFunction); the commands the function calls read
-     * it, so moving p moves them (chapter 8.6.7) and nothing else */
-    vlvector p = {s->p[0], s->p[1], s->p[2]};
     int allowed = s->allowed;
     const double *fnp = s->fnp;
     /* The filter is read only inside a field function (fields.c's
@@ -365,10 +445,7 @@ static inline void exec_function(vlp_sample *s, const vlp_op *op)
     vld_filter filter;
     if (fnp)
         filter = s->filter;
-    s->allowed = op->fields;
-    s->filter = op->filter;
-    s->fnp = p;
-    VLP_CALLBACK(VLA_FIELDFN, s, op->fn(p, op->misc));
+    VLP_CALLBACK(VLA_FIELDFN, s, call_function(s, op));
     s->allowed = allowed;
     if (fnp)
         s->filter = filter;

@@ -16,6 +16,15 @@
  *                     evaluation, bit for bit (fields and normal), for a
  *                     program whose second pass continues from the first
  *                     and one where it must start again
+ *   a line            vlp_eval_line (the renderer's march) against
+ *                     vlp_eval_world at each of its samples, bit for bit
+ *                     (fields, points, the first sample with opacity),
+ *                     for a program of field functions, maps and
+ *                     constants in a scaled object (the lean loop) and
+ *                     for one reading a dataset (the general loop); every
+ *                     call of a field function starts with its caller's
+ *                     error flag although the last call left another, and
+ *                     the caller's flag is kept
  */
 #include <stdatomic.h>
 
@@ -241,11 +250,102 @@ static void test_two_passes(void **state)
     vlEnd();
 }
 
+/* ---- a line of samples ------------------------------------------------------------- */
+
+static atomic_int n_flag_seen;   /* calls that started with a flag not their caller's */
+static vlenum caller_flag;
+
+/* F from p; then a vlSet outside the mask, which leaves ERR_BADPARAMS */
+static void line_f(vlvector p, void *misc)
+{
+    (void)misc;
+    if (vlError() != caller_flag)
+        atomic_fetch_add(&n_flag_seen, 1);
+    vlSet(VL_F, 6 * (p[0] + 0.5 * p[1]) - 3);
+    vlSet(VL_R, 1.);
+}
+
+/* The samples of ln from vlp_eval_line, one hit after another, each equal
+ * to vlp_eval_world's at its point, every sample between them empty or
+ * transparent; the hits' count. */
+static int compare_line(const vls_object *o, const vlp_line *ln)
+{
+    int hits = 0;
+    long i = 0, next = 0;
+    vlp_sample s, w;
+    while (vlp_eval_line(&s, o, ln, VL_O, &i)) {
+        for (; next < i; next++) {
+            double x[3];
+            vl_v3_madd(x, ln->o, ln->d, ln->t0 + ((double)next + 0.5) * ln->h);
+            assert_true(!vlp_eval_world(&w, o, x, VL_O) || !(w.f[0] > 0));
+        }
+        double x[3];
+        vl_v3_madd(x, ln->o, ln->d, ln->t0 + ((double)i + 0.5) * ln->h);
+        assert_true(vlp_eval_world(&w, o, x, VL_O));
+        assert_false(s.empty);
+        assert_memory_equal(s.f, w.f, sizeof s.f);
+        assert_memory_equal(s.x, w.x, sizeof s.x);
+        assert_memory_equal(s.q, w.q, sizeof s.q);
+        assert_memory_equal(s.p, w.p, sizeof s.p);
+        assert_int_equal(s.pc, w.pc);
+        hits++;
+        next = ++i;
+    }
+    assert_true(ln->t0 + ((double)i + 0.5) * ln->h >= ln->t1);
+    return hits;
+}
+
+static void test_line(void **state)
+{
+    (void)state;
+    vlInit();
+    vlSet(VL_O, 1);   /* outside any block: ERR_OUTSIDESCOPE, the flag of the caller */
+    caller_flag = vlError();
+    assert_int_equal(caller_flag, ERR_OUTSIDESCOPE);
+    /* from outside the object, across it, leaving it: empty samples, then
+     * transparent ones, then opaque ones */
+    vlp_line ln = {{-0.3, 0.1, 0.2}, {0.8, 0.36, 0.48}, 0, 2.2, 0.0173};
+
+    /* the lean loop: F = line_f, O = ramp(F), G = 0.25, scaled and moved */
+    bench b;
+    bench_init(&b);
+    vl_mat_scale(&b.o->m, 1.5, 1, 0.75);
+    b.o->m.m[0][3] = -0.2;
+    assert_true(vl_mat_invert(&b.o->inv, &b.o->m));
+    b.o->inv_diag = vls_diag_only(&b.o->inv);
+    vlp_op *op = push(b.o, VLP_FUNCTION, VL_F);
+    op->fn = line_f;
+    op = push(b.o, VLP_MAP, VL_O);
+    op->map = b.ramp, op->src = 9, op->j = 0;
+    op = push(b.o, VLP_SET, VL_G);
+    op->c = 0.25;
+    assert_true(vlp_analyse(b.o));
+    assert_true(b.o->an->first_plain && b.o->inv_diag);   /* the case this object is for */
+    atomic_store(&n_flag_seen, 0);
+    assert_true(compare_line(b.o, &ln) > 10);
+    assert_int_equal(atomic_load(&n_flag_seen), 0);
+    assert_int_equal(vlError(), caller_flag);
+    bench_free(&b);
+
+    /* the general loop: F from the dataset */
+    bench_init(&b);
+    op = push(b.o, VLP_DATASET, VL_F);
+    op->ds = &b.ds;
+    op = push(b.o, VLP_MAP, VL_O);
+    op->map = b.ramp, op->src = 9, op->j = 0;
+    assert_true(vlp_analyse(b.o));
+    assert_false(b.o->an->first_plain);
+    assert_true(compare_line(b.o, &ln) > 10);
+    bench_free(&b);
+    vlEnd();
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_teardown(test_api, mu_reset),
         cmocka_unit_test_teardown(test_two_passes, mu_reset),
+        cmocka_unit_test_teardown(test_line, mu_reset),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
