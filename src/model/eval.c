@@ -231,16 +231,15 @@ int vlp_eval_world(vlp_sample *s, const vls_object *o, const double x[3], int ne
 
 static inline __attribute__((always_inline)) void call_function(vlp_sample *s, const vlp_op *op);
 
-/* vlp_eval_line for an opacity plan of field functions, maps and
- * constants only (first_plain), in an object only scaled and moved and
- * not deformed: the loop of eval_world less what does not change along
- * the line.  The callback context (place and sample) is set once for the
- * line instead of around each call, and only the error flag is given back
- * before each call, so every call starts with its caller's flag as
- * VLP_CALLBACK has it; a sample resets only what changes between samples;
- * the other ops run as exec_op.  Figure 8.3, one thread: 1448 ->
- * 1244 ms a frame. */
-static int eval_line_plain(vlp_sample *s, const vls_object *o, const vlp_line *ln, long *i)
+/* vlp_eval_line for an object only scaled and moved and not deformed:
+ * the loop of eval_world less what does not change along the line.  The
+ * callback context (place and sample) is set once for the line instead of
+ * around each call, and the error flag is given back after each field
+ * function (the only callers of commands here: other ops' callbacks are
+ * VLP_CALLBACK's, which keep the flag), so every callback starts with its
+ * caller's flag; a sample resets only what its ops may change.
+ * Figure 8.3, one thread: 1448 -> 1244 ms a frame. */
+static int eval_line_lean(vlp_sample *s, const vls_object *o, const vlp_line *ln, long *i)
 {
     const vlp_analysis *an = o->an;
     const vlp_op *ops = o->ops;
@@ -268,8 +267,8 @@ static int eval_line_plain(vlp_sample *s, const vls_object *o, const vlp_line *l
         for (int j = 0; j < n; j++) {
             const vlp_op *op = &ops[s->pc = list[j]];
             if (op->kind == VLP_FUNCTION) {
-                vla_tls.error = saved.error;
                 call_function(s, op);
+                vla_tls.error = saved.error;
             } else {
                 exec_op(s, op);
             }
@@ -288,8 +287,8 @@ static int eval_line_plain(vlp_sample *s, const vls_object *o, const vlp_line *l
 
 int vlp_eval_line(vlp_sample *s, const vls_object *o, const vlp_line *ln, int need, long *i)
 {
-    if (need == VL_O && o->an && o->an->first_plain && o->inv_diag && !o->n_ffd && !o->n_stf)
-        return eval_line_plain(s, o, ln, i);
+    if (need == VL_O && o->an && o->inv_diag && !o->n_ffd && !o->n_stf)
+        return eval_line_lean(s, o, ln, i);
     for (long k = *i;; k++) {
         double t = ln->t0 + ((double)k + 0.5) * ln->h, x[3];
         if (!(t < ln->t1)) {

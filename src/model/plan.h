@@ -38,8 +38,6 @@ typedef struct vlp_analysis {
     int cont;                         /* rest may continue from first's state */
     vlp_oplist first_ops;             /* first */
     vlp_oplist more_ops;              /* rest less first (with cont) */
-    int first_plain;                  /* first holds only field functions, maps
-                                         and constants (vlp_eval_line's lean loop) */
     int n_prefix;
     vlp_prefix *prefix;               /* one per vlEstimateNormal op, by end */
     int *store;                       /* the lists' memory */

@@ -100,11 +100,6 @@ static int make_lists(const vls_object *o, const vlp_plan_bits *first,
         return 0;
     int *at = an->store;
     an->first_ops = (vlp_oplist){plan_list(first, o->n_ops, at), at};
-    an->first_plain = 1;
-    for (int k = 0; k < an->first_ops.n; k++) {
-        const vlp_op *op = &o->ops[at[k]];
-        an->first_plain &= op->kind == VLP_FUNCTION || op->kind == VLP_MAP || op->kind == VLP_SET;
-    }
     at += an->first_ops.n;
     int n = 0;
     for (int i = 0; i < o->n_ops; i++)

@@ -18,13 +18,13 @@
  *                     and one where it must start again
  *   a line            vlp_eval_line (the renderer's march) against
  *                     vlp_eval_world at each of its samples, bit for bit
- *                     (fields, points, the first sample with opacity),
- *                     for a program of field functions, maps and
- *                     constants in a scaled object (the lean loop) and
- *                     for one reading a dataset (the general loop); every
- *                     call of a field function starts with its caller's
- *                     error flag although the last call left another, and
- *                     the caller's flag is kept
+ *                     (fields, normal, points, the first sample with
+ *                     opacity), in a scaled object, for programs of field
+ *                     functions, maps and constants; of a dataset; and of
+ *                     a function after vlEstimateNormal (whose secondary
+ *                     points call the user again); every callback starts
+ *                     with its caller's error flag although the last one
+ *                     left another, and the caller's flag is kept
  */
 #include <stdatomic.h>
 
@@ -265,6 +265,20 @@ static void line_f(vlvector p, void *misc)
     vlSet(VL_R, 1.);
 }
 
+/* O from F where F > 0, and G in stripes across the line (a field set at
+ * some samples only), checking the flag as line_f does */
+static void line_o(vlvector p, void *misc)
+{
+    (void)misc;
+    if (vlError() != caller_flag)
+        atomic_fetch_add(&n_flag_seen, 1);
+    double f = vlField(VL_F);
+    vlSet(VL_O, f > 0 ? f / 6 : 0);
+    if (sin(40 * p[2]) > 0)
+        vlSet(VL_G, 1);
+    vlSet(VL_R, 1.);
+}
+
 /* The samples of ln from vlp_eval_line, one hit after another, each equal
  * to vlp_eval_world's at its point, every sample between them empty or
  * transparent; the hits' count. */
@@ -284,6 +298,7 @@ static int compare_line(const vls_object *o, const vlp_line *ln)
         assert_true(vlp_eval_world(&w, o, x, VL_O));
         assert_false(s.empty);
         assert_memory_equal(s.f, w.f, sizeof s.f);
+        assert_memory_equal(s.n, w.n, sizeof s.n);
         assert_memory_equal(s.x, w.x, sizeof s.x);
         assert_memory_equal(s.q, w.q, sizeof s.q);
         assert_memory_equal(s.p, w.p, sizeof s.p);
@@ -295,6 +310,16 @@ static int compare_line(const vls_object *o, const vlp_line *ln)
     return hits;
 }
 
+/* bench b's object scaled and moved (its inverse a diagonal): the lean loop's */
+static void scale_bench(bench *b)
+{
+    vl_mat_scale(&b->o->m, 1.5, 1, 0.75);
+    b->o->m.m[0][3] = -0.2;
+    assert_true(vl_mat_invert(&b->o->inv, &b->o->m));
+    b->o->inv_diag = vls_diag_only(&b->o->inv);
+    assert_true(b->o->inv_diag);
+}
+
 static void test_line(void **state)
 {
     (void)state;
@@ -302,17 +327,15 @@ static void test_line(void **state)
     vlSet(VL_O, 1);   /* outside any block: ERR_OUTSIDESCOPE, the flag of the caller */
     caller_flag = vlError();
     assert_int_equal(caller_flag, ERR_OUTSIDESCOPE);
+    atomic_store(&n_flag_seen, 0);
     /* from outside the object, across it, leaving it: empty samples, then
      * transparent ones, then opaque ones */
     vlp_line ln = {{-0.3, 0.1, 0.2}, {0.8, 0.36, 0.48}, 0, 2.2, 0.0173};
 
-    /* the lean loop: F = line_f, O = ramp(F), G = 0.25, scaled and moved */
+    /* F = line_f, O = ramp(F), G = 0.25 */
     bench b;
     bench_init(&b);
-    vl_mat_scale(&b.o->m, 1.5, 1, 0.75);
-    b.o->m.m[0][3] = -0.2;
-    assert_true(vl_mat_invert(&b.o->inv, &b.o->m));
-    b.o->inv_diag = vls_diag_only(&b.o->inv);
+    scale_bench(&b);
     vlp_op *op = push(b.o, VLP_FUNCTION, VL_F);
     op->fn = line_f;
     op = push(b.o, VLP_MAP, VL_O);
@@ -320,23 +343,36 @@ static void test_line(void **state)
     op = push(b.o, VLP_SET, VL_G);
     op->c = 0.25;
     assert_true(vlp_analyse(b.o));
-    assert_true(b.o->an->first_plain && b.o->inv_diag);   /* the case this object is for */
-    atomic_store(&n_flag_seen, 0);
     assert_true(compare_line(b.o, &ln) > 10);
-    assert_int_equal(atomic_load(&n_flag_seen), 0);
-    assert_int_equal(vlError(), caller_flag);
     bench_free(&b);
 
-    /* the general loop: F from the dataset */
+    /* F from the dataset, O = ramp(F) */
     bench_init(&b);
+    scale_bench(&b);
     op = push(b.o, VLP_DATASET, VL_F);
     op->ds = &b.ds;
     op = push(b.o, VLP_MAP, VL_O);
     op->map = b.ramp, op->src = 9, op->j = 0;
     assert_true(vlp_analyse(b.o));
-    assert_false(b.o->an->first_plain);
     assert_true(compare_line(b.o, &ln) > 10);
     bench_free(&b);
+
+    /* F = line_f, its normal, O = line_o: the opacity's plan estimates
+     * the normal (a function reads it), at six secondary points a sample */
+    bench_init(&b);
+    scale_bench(&b);
+    op = push(b.o, VLP_FUNCTION, VL_F);
+    op->fn = line_f;
+    push(b.o, VLP_ESTIMATE_NORMAL, 0);
+    op = push(b.o, VLP_FUNCTION, VL_O | VL_G);
+    op->fn = line_o;
+    assert_true(vlp_analyse(b.o));
+    assert_int_equal(b.o->an->first_ops.n, 3);
+    assert_true(compare_line(b.o, &ln) > 10);
+    bench_free(&b);
+
+    assert_int_equal(atomic_load(&n_flag_seen), 0);
+    assert_int_equal(vlError(), caller_flag);
     vlEnd();
 }
 
