@@ -138,11 +138,14 @@ typedef struct image_job {
 
 static double unit(double v) { return v > 0 ? (v < 1 ? v : 1) : 0; }
 
-/* One pixel in the image's encoding: c the colour composited over the
- * background, or (with alpha) the colour itself and its coverage a. */
-static void encode(const image_job *j, unsigned char *p, const double c[3], double a)
+/* One pixel in the image's encoding: (r, g, b) the colour composited
+ * over the background, or (with alpha) the colour itself and its coverage
+ * a.  The colour comes by value: read from the caller's array as one
+ * 16-byte load, it waited for the caller's two 8-byte stores to reach
+ * the cache (no store forwarding), a third of this function's time. */
+static void encode(const image_job *j, unsigned char *p, double r, double g, double b, double a)
 {
-    double v[4] = {c[0], c[1], c[2], a};
+    double v[4] = {r, g, b, a};
     if (j->alpha && a > 0)
         for (int k = 0; k < 3; k++)
             v[k] /= a;   /* straight (not premultiplied) colour, as PNG stores it */
@@ -191,7 +194,7 @@ static void pixel(const image_job *j, vlr_worker *w, int x, int y, int empty, un
             acc[k] /= ss * ss;
         cover /= ss * ss;
     }
-    encode(j, out, acc, cover);
+    encode(j, out, acc[0], acc[1], acc[2], cover);
 }
 
 /* The tile in blocks of VLR_BLOCK x VLR_BLOCK pixels, each asked first
