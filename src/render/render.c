@@ -99,6 +99,9 @@ int vlr_ctx_init(vlr_ctx *c, const vls_scene *s)
         setup_object(c, &c->objs[i], s->objects[i], i);
         reflect |= c->objs[i].toggles & VL_REFLECTOBJECTS;
     }
+    for (int i = 0, seen = 0; i < c->n_objs; i++)
+        if (c->objs[i].toggles & VL_VISIBLE)
+            c->solo = seen++ || c->objs[i].type != VL_DVR || !c->objs[i].fast ? NULL : &c->objs[i];
     c->ray_depth = !reflect ? 0 : s->ray_depth < VLR_MAX_DEPTH ? s->ray_depth : VLR_MAX_DEPTH;
     c->levels = c->ray_depth + 2;
     if (s->has_camera && s->w > 0 && s->h > 0) {

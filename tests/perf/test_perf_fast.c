@@ -58,6 +58,7 @@ typedef struct scene {
                                     steep for the float paths) */
     double step;                 /* 0: 1 */
     int second;                  /* a second object, general, beside the first */
+    int hidden;                  /* a second object, visible but out of the view */
     int ss;                      /* vlSuperSample (0: none) */
     int lean;                    /* constant colours: R G B set, not mapped */
     int lights;                  /* more directional lights, coloured */
@@ -217,7 +218,7 @@ static double exponent(const scene *sc)
  * its opacity with a transparent gap, its DVR in float eight samples at
  * once (vlr_dvr8), its MIP picks made in float (vlr_scan_max), a view
  * map of cells finer than 2 voxels. */
-enum { P_FOUR = 1, P_SCAN = 2, P_GAP = 4, P_F8 = 8, P_M8 = 16, P_FINE = 32 };
+enum { P_FOUR = 1, P_SCAN = 2, P_GAP = 4, P_F8 = 8, P_M8 = 16, P_FINE = 32, P_SOLO = 64 };
 
 /* Render sc with VL_NOFAST = nofast (NULL: unset) on `threads` threads;
  * the pixels (malloc'd).  fast: whether the object took the fast path;
@@ -287,6 +288,12 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
     }
     vlEnd();
     assert_vlerror(ERR_OK);
+    if (sc->hidden) {
+        vlObject();                              /* far to the side: no ray meets it */
+        vlTranslate(500, 0, 0);
+        vlSet(VL_O, 1);
+        vlEnd();
+    }
     const vls_object *o = vla_g.scene->objects[0];
     *fast = o->an && o->an->fast;
     const vlp_fast *pf = *fast ? o->an->fast : NULL;
@@ -303,7 +310,8 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
     *paths = !fa ? 0
                  : (fa->shade4 ? P_FOUR : 0) | (fa->simd_dvr ? P_SCAN : 0) |
                        (fa->pf->n_gap > 0 ? P_GAP : 0) | (fa->dvr8 ? P_F8 : 0) |
-                       (fa->mip8 ? P_M8 : 0) | (fa->vmap && fa->vmap->h < 2 ? P_FINE : 0);
+                       (fa->mip8 ? P_M8 : 0) | (fa->vmap && fa->vmap->h < 2 ? P_FINE : 0) |
+                       (c.solo == &c.objs[0] ? P_SOLO : 0);
     vlr_ctx_free(&c);
     if (sc->second) {
         vlObject();                              /* general: a field function */
@@ -506,6 +514,28 @@ static void test_dvr_lean(void **state)
     check(SCENE(.name = "dvr lean, steep ramp: not in float", .lean = 1, .map = 5));
     check(SCENE(.name = "dvr lean, N 0, KS 0.4, zero gradients", .lean = 1, .ne = -1,
                 .plateau = 1));
+}
+
+/* A scene whose one visible object is a fast DVR object takes vlr_trace's
+ * shortcut; with a second visible object that no ray meets it marches
+ * its streams, and the image is the same bytes. */
+static void test_solo(void **state)
+{
+    (void)state;
+    const scene plain[] = {{.name = "solo"}, {.name = "solo lean", .lean = 1},
+                           {.name = "solo perspective", .persp = 1, .xform = XF_ROTATED}};
+    for (size_t i = 0; i < sizeof plain / sizeof *plain; i++) {
+        scene far = plain[i];
+        far.hidden = 1;
+        int fast, paths, far_paths;
+        unsigned char *a = render(&plain[i], NULL, "2", &fast, &paths);
+        unsigned char *b = render(&far, NULL, "2", &fast, &far_paths);
+        assert_true(paths & P_SOLO);
+        assert_false(far_paths & P_SOLO);
+        assert_memory_equal(a, b, (size_t)W * H * 3);
+        free(a);
+        free(b);
+    }
 }
 
 static void test_mip(void **state)
@@ -808,7 +838,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dvr_lit),   cmocka_unit_test(test_dvr_data),
         cmocka_unit_test(test_dvr_unlit), cmocka_unit_test(test_dvr_lean),
-        cmocka_unit_test(test_mip),
+        cmocka_unit_test(test_mip),       cmocka_unit_test(test_solo),
         cmocka_unit_test(test_threads),   cmocka_unit_test(test_clear_cells),
         cmocka_unit_test(test_gap_ends),  cmocka_unit_test(test_mapped),
     };
