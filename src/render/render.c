@@ -101,7 +101,10 @@ int vlr_ctx_init(vlr_ctx *c, const vls_scene *s)
     }
     for (int i = 0, seen = 0; i < c->n_objs; i++)
         if (c->objs[i].toggles & VL_VISIBLE)
-            c->solo = seen++ || c->objs[i].type != VL_DVR || !c->objs[i].fast ? NULL : &c->objs[i];
+            c->solo = seen++ || (c->objs[i].type != VL_DVR && c->objs[i].type != VL_MIP) ||
+                              !c->objs[i].fast
+                          ? NULL
+                          : &c->objs[i];
     c->ray_depth = !reflect ? 0 : s->ray_depth < VLR_MAX_DEPTH ? s->ray_depth : VLR_MAX_DEPTH;
     c->levels = c->ray_depth + 2;
     if (s->has_camera && s->w > 0 && s->h > 0) {

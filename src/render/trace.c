@@ -129,13 +129,15 @@ void vlr_worker_free(vlr_worker *w)
 
 /* ---- compositing ------------------------------------------------------------ */
 
-static void composite(path *p, const float c[3], float alpha)
+static void over(float rgb[3], float *a, const float c[3], float alpha)
 {
-    float k = (1 - p->a) * alpha;
+    float k = (1 - *a) * alpha;
     for (int i = 0; i < 3; i++)
-        p->rgb[i] += k * c[i];
-    p->a += k;
+        rgb[i] += k * c[i];
+    *a += k;
 }
+
+static void composite(path *p, const float c[3], float alpha) { over(p->rgb, &p->a, c, alpha); }
 
 static void absorb(path *p, float alpha) { p->a += (1 - p->a) * alpha; }
 
@@ -579,15 +581,21 @@ static void march(path *p)
 
 void vlr_trace(vlr_worker *w, const vlr_ray *r, int depth, int skip, float rgb[3], float *a)
 {
-    /* a primary ray of a scene whose one visible object is a fast DVR
-     * object: the one stream march would open for it, and its fast DVR,
-     * without the streams (DVR 256^2, one thread: 4.87 -> 4.66 ms) */
+    /* a primary ray of a scene whose one visible object is a fast DVR or
+     * MIP object: the one stream march would open for it, its fast DVR or
+     * MIP scan and pick, without the streams (DVR 256^2, one thread:
+     * 4.87 -> 4.66 ms) */
     const vlr_obj *ob = w->c->solo;
-    double t0, t1;
+    double t0, t1, best, tbest;
+    float col[3];
     if (!depth && skip < 0 && ob) {
         rgb[0] = rgb[1] = rgb[2] = *a = 0;
-        if (vlr_clip_obj(ob, r, &t0, &t1, NULL, NULL))
+        if (!vlr_clip_obj(ob, r, &t0, &t1, NULL, NULL))
+            return;
+        if (ob->type == VL_DVR)
             vlr_fast_dvr(w->c, ob, r, t0, t1, 0, rgb, a);
+        else if (vlr_fast_mip(w->c, ob, r, t0, t1, &w->pick[ob->index], &best, &tbest, col))
+            over(rgb, a, col, (float)vlr_opacity(best));
         return;
     }
     path p = {.w = w, .r = *r, .depth = depth, .level = depth,

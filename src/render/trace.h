@@ -81,7 +81,8 @@ typedef struct vlr_ctx {
     int levels;                /* ray_depth + 1 colour levels, then one for shadows */
     int sum_surf, max_surf;    /* surfaces over all objects, most of one object */
     const vlr_obj *solo;       /* the only object primary rays can see, when it is
-                                  a fast DVR object: vlr_trace's shortcut; or NULL */
+                                  a fast DVR or MIP object: vlr_trace's shortcut;
+                                  or NULL */
     vlr_cam cam;
 } vlr_ctx;
 

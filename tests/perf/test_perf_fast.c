@@ -516,14 +516,16 @@ static void test_dvr_lean(void **state)
                 .plateau = 1));
 }
 
-/* A scene whose one visible object is a fast DVR object takes vlr_trace's
- * shortcut; with a second visible object that no ray meets it marches
- * its streams, and the image is the same bytes. */
+/* A scene whose one visible object is a fast DVR or MIP object takes
+ * vlr_trace's shortcut; with a second visible object that no ray meets
+ * it marches its streams, and the image is the same bytes. */
 static void test_solo(void **state)
 {
     (void)state;
     const scene plain[] = {{.name = "solo"}, {.name = "solo lean", .lean = 1},
-                           {.name = "solo perspective", .persp = 1, .xform = XF_ROTATED}};
+                           {.name = "solo perspective", .persp = 1, .xform = XF_ROTATED},
+                           {.name = "solo mip", .mip = 1},
+                           {.name = "solo mip, flat top", .mip = 1, .map = 3, .xform = XF_MIRRORED}};
     for (size_t i = 0; i < sizeof plain / sizeof *plain; i++) {
         scene far = plain[i];
         far.hidden = 1;
