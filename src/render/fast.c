@@ -98,7 +98,13 @@
  * frame as the benchmark does, DVR 256^2 7% and MIP 256^2 11% slower);
  * the colours of the view's rays' inner samples queued across rays, to be
  * made eight at once (half the shading calls, no faster: a gather's cost
- * is its distinct lanes'); the block of a sample placed as an SSE2 pair.)
+ * is its distinct lanes'); the block of a sample placed as an SSE2 pair;
+ * in vlr_dvr8, the eight samples' cells' bits gathered first, to return
+ * when all are clear (a third of the calls at 512^2 return so, 2% faster
+ * on one thread, up to 2% slower on two); a ray's view test (vlr_view_ray)
+ * made once for fray_narrow and fshade_init (no faster).  The MIP bound
+ * per cell above would drop 30% of the sixteen-sample runs the march
+ * scans at 512^2, 38% of the scans of eight.)
  *
  * Which objects: DVR objects without refraction, without reflection (no
  * VL_REFLECTOBJECTS, or a specular coefficient that is never > 0) and

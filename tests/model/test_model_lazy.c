@@ -310,14 +310,25 @@ static int compare_line(const vls_object *o, const vlp_line *ln)
     return hits;
 }
 
-/* bench b's object scaled and moved (its inverse a diagonal): the lean loop's */
-static void scale_bench(bench *b)
+/* A bench whose object is scaled and moved (its inverse a diagonal): the
+ * lean loop's. */
+static void line_bench(bench *b)
 {
+    bench_init(b);
     vl_mat_scale(&b->o->m, 1.5, 1, 0.75);
     b->o->m.m[0][3] = -0.2;
     assert_true(vl_mat_invert(&b->o->inv, &b->o->m));
     b->o->inv_diag = vls_diag_only(&b->o->inv);
     assert_true(b->o->inv_diag);
+}
+
+/* b's program, its opacity's plan of `first` ops, along ln (compare_line). */
+static void line_check(bench *b, const vlp_line *ln, int first)
+{
+    assert_true(vlp_analyse(b->o));
+    assert_int_equal(b->o->an->first_ops.n, first);
+    assert_true(compare_line(b->o, ln) > 10);
+    bench_free(b);
 }
 
 static void test_line(void **state)
@@ -334,42 +345,32 @@ static void test_line(void **state)
 
     /* F = line_f, O = ramp(F), G = 0.25 */
     bench b;
-    bench_init(&b);
-    scale_bench(&b);
+    line_bench(&b);
     vlp_op *op = push(b.o, VLP_FUNCTION, VL_F);
     op->fn = line_f;
     op = push(b.o, VLP_MAP, VL_O);
     op->map = b.ramp, op->src = 9, op->j = 0;
     op = push(b.o, VLP_SET, VL_G);
     op->c = 0.25;
-    assert_true(vlp_analyse(b.o));
-    assert_true(compare_line(b.o, &ln) > 10);
-    bench_free(&b);
+    line_check(&b, &ln, 2);
 
     /* F from the dataset, O = ramp(F) */
-    bench_init(&b);
-    scale_bench(&b);
+    line_bench(&b);
     op = push(b.o, VLP_DATASET, VL_F);
     op->ds = &b.ds;
     op = push(b.o, VLP_MAP, VL_O);
     op->map = b.ramp, op->src = 9, op->j = 0;
-    assert_true(vlp_analyse(b.o));
-    assert_true(compare_line(b.o, &ln) > 10);
-    bench_free(&b);
+    line_check(&b, &ln, 2);
 
     /* F = line_f, its normal, O = line_o: the opacity's plan estimates
      * the normal (a function reads it), at six secondary points a sample */
-    bench_init(&b);
-    scale_bench(&b);
+    line_bench(&b);
     op = push(b.o, VLP_FUNCTION, VL_F);
     op->fn = line_f;
     push(b.o, VLP_ESTIMATE_NORMAL, 0);
     op = push(b.o, VLP_FUNCTION, VL_O | VL_G);
     op->fn = line_o;
-    assert_true(vlp_analyse(b.o));
-    assert_int_equal(b.o->an->first_ops.n, 3);
-    assert_true(compare_line(b.o, &ln) > 10);
-    bench_free(&b);
+    line_check(&b, &ln, 3);
 
     assert_int_equal(atomic_load(&n_flag_seen), 0);
     assert_int_equal(vlError(), caller_flag);
