@@ -235,9 +235,11 @@ static inline __attribute__((always_inline)) void call_function(vlp_sample *s, c
  * the loop of eval_world less what does not change along the line.  The
  * callback context (place and sample) is set once for the line instead of
  * around each call, and the error flag is given back after each field
- * function (the only callers of commands here: other ops' callbacks are
- * VLP_CALLBACK's, which keep the flag), so every callback starts with its
- * caller's flag; a sample resets only what its ops may change.
+ * function (the only callers of commands here: other ops' callbacks,
+ * through VLP_CALLBACK or sweep.c's TRAJ_CALLBACK, keep the flag), so
+ * every callback starts with its caller's flag; a sample resets only what
+ * its ops may change, and a field function's p and mask are forgotten
+ * when it returns, as exec_function gives back its caller's.
  * Figure 8.3, one thread: 1448 -> 1244 ms a frame. */
 static int eval_line_lean(vlp_sample *s, const vls_object *o, const vlp_line *ln, long *i)
 {
@@ -269,6 +271,8 @@ static int eval_line_lean(vlp_sample *s, const vls_object *o, const vlp_line *ln
             if (op->kind == VLP_FUNCTION) {
                 call_function(s, op);
                 vla_tls.error = saved.error;
+                s->allowed = 0;
+                s->fnp = NULL;
             } else {
                 exec_op(s, op);
             }
@@ -279,8 +283,6 @@ static int eval_line_lean(vlp_sample *s, const vls_object *o, const vlp_line *ln
         }
     }
     memcpy(&vla_tls, &saved, sizeof saved);
-    s->allowed = 0;
-    s->fnp = NULL;
     *i = k;
     return hit;
 }

@@ -4,8 +4,9 @@
  * A vlp_sample is the state of one sample of one object: the point, the
  * ten fields, the normal, a cache of its children's results.  It lives on
  * the caller's stack; the evaluator allocates nothing.  User callbacks reach "their" sample
- * through vla_tls.sample, set around each call (API.md: the flag and the
- * sample are per thread).
+ * through vla_tls.sample, set around each call, or once for a line of
+ * samples (vlp_eval_line) (API.md: the flag and the sample are per
+ * thread).
  *
  * Points: `x` is the world point; `q` the object-space point before
  * deformation (q = M^-1 x); `p` the point the program sees (q through the

@@ -20,9 +20,14 @@
  *                     vlp_eval_world at each of its samples, bit for bit
  *                     (fields, normal, points, the first sample with
  *                     opacity), in a scaled object, for programs of field
- *                     functions, maps and constants; of a dataset; and of
+ *                     functions, maps and constants; of a dataset; of
  *                     a function after vlEstimateNormal (whose secondary
- *                     points call the user again); every callback starts
+ *                     points call the user again); of a normal function
+ *                     adding to N; of a function reading a child's field;
+ *                     of a function setting F from a dataset at some
+ *                     samples only, its normal the dataset's gradient
+ *                     there and central differences elsewhere (nothing a
+ *                     sample leaves reaches the next); every callback starts
  *                     with its caller's error flag although the last one
  *                     left another, and the caller's flag is kept
  */
@@ -279,20 +284,67 @@ static void line_o(vlvector p, void *misc)
     vlSet(VL_R, 1.);
 }
 
+/* A normal function that adds to N: what the sample before left would show */
+static void line_n(vlvector n, vlvector p, void *misc)
+{
+    (void)misc;
+    n[0] += 1;
+    n[1] += p[0];
+}
+
+/* O where child 0's F is above 0, else 0: transparent samples before the
+ * hits (a cached child result is its sample's only) */
+static void line_kid(vlvector p, void *misc)
+{
+    (void)p;
+    (void)misc;
+    if (vlError() != caller_flag)
+        atomic_fetch_add(&n_flag_seen, 1);
+    double f = vlChildField(VL_F, 0);
+    vlSet(VL_O, f > 0 ? 0.05 + f / 8 : 0);
+}
+
+/* O where line_ds set no F (the stripes between its), far enough along:
+ * samples where it did are transparent before each hit */
+static void line_gap(vlvector p, void *misc)
+{
+    (void)misc;
+    if (vlError() != caller_flag)
+        atomic_fetch_add(&n_flag_seen, 1);
+    vlSet(VL_O, sin(40 * p[2]) <= 0 && p[0] > 0.1 ? 0.3 : 0);
+}
+
+/* F from dataset *misc in stripes across the line, else not set: where it
+ * is not, F is no dataset's and its normal is not the dataset's gradient */
+static void line_ds(vlvector p, void *misc)
+{
+    if (vlError() != caller_flag)
+        atomic_fetch_add(&n_flag_seen, 1);
+    if (sin(40 * p[2]) > 0)
+        vlDataset(VL_F, *(vlint *)misc, VL_FALSE);
+}
+
+/* Samples next .. end - 1 of ln are empty or transparent to vlp_eval_world. */
+static void transparent(const vls_object *o, const vlp_line *ln, long next, long end)
+{
+    vlp_sample w;
+    for (; next < end; next++) {
+        double x[3];
+        vl_v3_madd(x, ln->o, ln->d, ln->t0 + ((double)next + 0.5) * ln->h);
+        assert_true(!vlp_eval_world(&w, o, x, VL_O) || !(w.f[0] > 0));
+    }
+}
+
 /* The samples of ln from vlp_eval_line, one hit after another, each equal
- * to vlp_eval_world's at its point, every sample between them empty or
- * transparent; the hits' count. */
+ * to vlp_eval_world's at its point, every sample between them and after
+ * the last empty or transparent; the hits' count. */
 static int compare_line(const vls_object *o, const vlp_line *ln)
 {
     int hits = 0;
     long i = 0, next = 0;
     vlp_sample s, w;
     while (vlp_eval_line(&s, o, ln, VL_O, &i)) {
-        for (; next < i; next++) {
-            double x[3];
-            vl_v3_madd(x, ln->o, ln->d, ln->t0 + ((double)next + 0.5) * ln->h);
-            assert_true(!vlp_eval_world(&w, o, x, VL_O) || !(w.f[0] > 0));
-        }
+        transparent(o, ln, next, i);
         double x[3];
         vl_v3_madd(x, ln->o, ln->d, ln->t0 + ((double)i + 0.5) * ln->h);
         assert_true(vlp_eval_world(&w, o, x, VL_O));
@@ -307,6 +359,7 @@ static int compare_line(const vls_object *o, const vlp_line *ln)
         next = ++i;
     }
     assert_true(ln->t0 + ((double)i + 0.5) * ln->h >= ln->t1);
+    transparent(o, ln, next, i);
     return hits;
 }
 
@@ -370,6 +423,55 @@ static void test_line(void **state)
     push(b.o, VLP_ESTIMATE_NORMAL, 0);
     op = push(b.o, VLP_FUNCTION, VL_O | VL_G);
     op->fn = line_o;
+    line_check(&b, &ln, 3);
+
+    /* F = line_f, a normal function adding to N, O = line_o */
+    line_bench(&b);
+    op = push(b.o, VLP_FUNCTION, VL_F);
+    op->fn = line_f;
+    op = push(b.o, VLP_NORMAL, 0);
+    op->nfn = line_n;
+    op = push(b.o, VLP_FUNCTION, VL_O | VL_G);
+    op->fn = line_o;
+    line_check(&b, &ln, 3);
+
+    /* O from a child's F, the child's F = line_f */
+    bench kid;
+    line_bench(&b);
+    bench_init(&kid);
+    op = push(kid.o, VLP_FUNCTION, VL_F);
+    op->fn = line_f;
+    assert_true(vlp_analyse(kid.o));
+    assert_non_null(b.o->children = vl_malloc(sizeof *b.o->children));
+    b.o->children[0] = kid.o;   /* the parent frees it */
+    b.o->n_children = 1;
+    kid.o = NULL;
+    bench_free(&kid);
+    op = push(b.o, VLP_FUNCTION, VL_O);
+    op->fn = line_kid;
+    line_check(&b, &ln, 1);
+
+    /* F from a dataset at some samples (line_ds), its normal (the
+     * dataset's gradient there: VL_DATASETNORMALS), O = line_gap: the hits
+     * are samples without F, where the normal is central differences */
+    int dim[3] = {4, 3, 2};
+    double v[24];
+    for (int n = 0; n < 24; n++)
+        v[n] = ds_value(n % 4, n / 4 % 3, n / 12) * (1 + 0.05 * n);
+    const char *path = vlt_path("line_ds.vlb");
+    mu_write_vlb(path, dim, 1, VL_DOUBLE, v, NULL);
+    vlint id = 5;
+    vlLoad(id, (vlstring)path);
+    assert_vlerror(ERR_OK);
+    vlSet(VL_O, 1);
+    assert_vlerror(caller_flag);
+    line_bench(&b);
+    op = push(b.o, VLP_FUNCTION, VL_F);
+    op->fn = line_ds;
+    op->misc = &id;
+    push(b.o, VLP_ESTIMATE_NORMAL, 0);
+    op = push(b.o, VLP_FUNCTION, VL_O);
+    op->fn = line_gap;
     line_check(&b, &ln, 3);
 
     assert_int_equal(atomic_load(&n_flag_seen), 0);
