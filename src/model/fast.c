@@ -645,7 +645,7 @@ int vlp_nofast(const char *what)
         return 0;
     if (what)
         return !strcmp(off, what);
-    return strcmp(off, "simd") != 0 && strcmp(off, "map") != 0;
+    return strcmp(off, "simd") != 0 && strcmp(off, "map") != 0 && strcmp(off, "solo") != 0;
 }
 
 /* The view map's units as rows of bits (vlp_fast urow): the renderer

@@ -96,8 +96,10 @@ typedef struct vlp_fast {
 
 /* VL_NOFAST (tests): "simd" leaves the fast path without its scans, SSE2
  * placing and shading in fours, "map" without its view map
- * (render/fast.c), any other value but "0" turns it off.  Whether it says `what` ("simd", "map"),
- * or with NULL whether it turns the fast path off. */
+ * (render/fast.c), "solo" sends a lone fast object's primary rays through
+ * the streams (render/trace.c's shortcut off), any other value but "0"
+ * turns it off.  Whether it says `what` ("simd", "map", "solo"), or with
+ * NULL whether it turns the fast path off. */
 int vlp_nofast(const char *what);
 
 /* The fast form of top-level object o's program, or NULL when the program

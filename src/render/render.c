@@ -17,6 +17,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "model/fast.h"
 #include "render/render.h"
 #include "render/trace.h"
 #include "parallel/parallel.h"
@@ -99,7 +100,7 @@ int vlr_ctx_init(vlr_ctx *c, const vls_scene *s)
         setup_object(c, &c->objs[i], s->objects[i], i);
         reflect |= c->objs[i].toggles & VL_REFLECTOBJECTS;
     }
-    for (int i = 0, seen = 0; i < c->n_objs; i++)
+    for (int i = 0, seen = 0; i < c->n_objs && !vlp_nofast("solo"); i++)
         if (c->objs[i].toggles & VL_VISIBLE)
             c->solo = seen++ || (c->objs[i].type != VL_DVR && c->objs[i].type != VL_MIP) ||
                               !c->objs[i].fast

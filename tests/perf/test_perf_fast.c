@@ -6,7 +6,8 @@
  * loops) and with VL_NOFAST=1 (the general evaluator), and the images
  * must agree within 1/255 in every channel of every pixel; the scalar
  * loops' image, and the image without the view map (VL_NOFAST=map), must
- * be the fast one's bytes, but for the float paths (DVR eight samples at
+ * be the fast one's bytes (so must the image of a lone object's primary
+ * rays sent through the streams, VL_NOFAST=solo: test_solo), but for the float paths (DVR eight samples at
  * once, MIP picks), which must be seen to run where they serve and whose
  * images must be within 1/255 of the scalar loops' (a float image within
  * 1e-5).  The scenes cover DVR with and without
@@ -58,7 +59,6 @@ typedef struct scene {
                                     steep for the float paths) */
     double step;                 /* 0: 1 */
     int second;                  /* a second object, general, beside the first */
-    int hidden;                  /* a second object, visible but out of the view */
     int ss;                      /* vlSuperSample (0: none) */
     int lean;                    /* constant colours: R G B set, not mapped */
     int lights;                  /* more directional lights, coloured */
@@ -288,12 +288,6 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
     }
     vlEnd();
     assert_vlerror(ERR_OK);
-    if (sc->hidden) {
-        vlObject();                              /* far to the side: no ray meets it */
-        vlTranslate(500, 0, 0);
-        vlSet(VL_O, 1);
-        vlEnd();
-    }
     const vls_object *o = vla_g.scene->objects[0];
     *fast = o->an && o->an->fast;
     const vlp_fast *pf = *fast ? o->an->fast : NULL;
@@ -517,23 +511,24 @@ static void test_dvr_lean(void **state)
 }
 
 /* A scene whose one visible object is a fast DVR or MIP object takes
- * vlr_trace's shortcut; with a second visible object that no ray meets
- * it marches its streams, and the image is the same bytes. */
+ * vlr_trace's shortcut, and its image is the same bytes as the streams
+ * give it (VL_NOFAST=solo), for the same rays. */
 static void test_solo(void **state)
 {
     (void)state;
-    const scene plain[] = {{.name = "solo"}, {.name = "solo lean", .lean = 1},
-                           {.name = "solo perspective", .persp = 1, .xform = XF_ROTATED},
-                           {.name = "solo mip", .mip = 1},
-                           {.name = "solo mip, flat top", .mip = 1, .map = 3, .xform = XF_MIRRORED}};
-    for (size_t i = 0; i < sizeof plain / sizeof *plain; i++) {
-        scene far = plain[i];
-        far.hidden = 1;
-        int fast, paths, far_paths;
-        unsigned char *a = render(&plain[i], NULL, "2", &fast, &paths);
-        unsigned char *b = render(&far, NULL, "2", &fast, &far_paths);
+    const scene sc[] = {{.name = "solo"},
+                        {.name = "solo lean, super-sampled", .lean = 1, .ss = 2},
+                        {.name = "solo perspective", .persp = 1, .xform = XF_ROTATED},
+                        {.name = "solo zoomed, point light", .zoom = 4, .point = 1},
+                        {.name = "solo mip", .mip = 1},
+                        {.name = "solo mip, flat top", .mip = 1, .map = 3, .xform = XF_MIRRORED},
+                        {.name = "solo mip, float data", .mip = 1, .fdata = 1, .persp = 1}};
+    for (size_t i = 0; i < sizeof sc / sizeof *sc; i++) {
+        int fast, paths, streams_paths;
+        unsigned char *a = render(&sc[i], NULL, "2", &fast, &paths);
+        unsigned char *b = render(&sc[i], "solo", "2", &fast, &streams_paths);
         assert_true(paths & P_SOLO);
-        assert_false(far_paths & P_SOLO);
+        assert_false(streams_paths & P_SOLO);
         assert_memory_equal(a, b, (size_t)W * H * 3);
         free(a);
         free(b);
