@@ -64,6 +64,23 @@ static void setup_object(vlr_ctx *c, vlr_obj *ob, const vls_object *o, int index
     vlr_fast_setup(c, ob);
 }
 
+/* The one object a primary ray can see, when it takes the fast path as
+ * DVR or MIP (vlr_trace's shortcut), else NULL. */
+static const vlr_obj *solo_object(const vlr_ctx *c)
+{
+    const vlr_obj *only = NULL;
+    if (vlp_nofast("solo"))
+        return NULL;
+    for (int i = 0; i < c->n_objs; i++) {
+        if (!vlr_seen(&c->objs[i], VL_VISIBLE))
+            continue;
+        if (only)
+            return NULL;
+        only = &c->objs[i];
+    }
+    return only && only->fast && (only->type == VL_DVR || only->type == VL_MIP) ? only : NULL;
+}
+
 int vlr_ctx_init(vlr_ctx *c, const vls_scene *s)
 {
     memset(c, 0, sizeof *c);
@@ -100,12 +117,7 @@ int vlr_ctx_init(vlr_ctx *c, const vls_scene *s)
         setup_object(c, &c->objs[i], s->objects[i], i);
         reflect |= c->objs[i].toggles & VL_REFLECTOBJECTS;
     }
-    for (int i = 0, seen = 0; i < c->n_objs && !vlp_nofast("solo"); i++)
-        if (c->objs[i].toggles & VL_VISIBLE)
-            c->solo = seen++ || (c->objs[i].type != VL_DVR && c->objs[i].type != VL_MIP) ||
-                              !c->objs[i].fast
-                          ? NULL
-                          : &c->objs[i];
+    c->solo = solo_object(c);
     c->ray_depth = !reflect ? 0 : s->ray_depth < VLR_MAX_DEPTH ? s->ray_depth : VLR_MAX_DEPTH;
     c->levels = c->ray_depth + 2;
     if (s->has_camera && s->w > 0 && s->h > 0) {

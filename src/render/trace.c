@@ -169,8 +169,8 @@ static int open_streams(path *p, vlr_stream *st)
     for (int j = 0; j < c->n_objs; j++) {
         const vlr_obj *ob = &c->objs[j];
         vlr_stream *s = &st[n];
-        if (!(ob->toggles & p->mask) || j == p->skip || (ob->type == VL_DSR && ob->n_surf == 0))
-            continue;   /* API.md semantics 7: DSR without surfaces draws nothing */
+        if (!vlr_seen(ob, p->mask) || j == p->skip)
+            continue;
         if (!vlr_clip_obj(ob, &p->r, &s->t0, &s->t1, &s->fin, &s->fout))
             continue;
         s->ob = ob;

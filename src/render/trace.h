@@ -98,6 +98,13 @@ typedef struct vlr_ray {
     double tmax;               /* INFINITY, or the distance to a point light */
 } vlr_ray;
 
+/* Whether a ray that sees objects with toggle `mask` sees ob (API.md
+ * semantics 7: DSR without surfaces draws nothing). */
+static inline int vlr_seen(const vlr_obj *ob, int mask)
+{
+    return (ob->toggles & mask) && !(ob->type == VL_DSR && ob->n_surf == 0);
+}
+
 /* Whether r is a ray of ob's orthographic view, whose terms (ob->view,
  * and the fast path's) are made once a frame (a zero's sign aside: it
  * changes none of them that a ray uses). */
