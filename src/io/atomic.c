@@ -10,12 +10,23 @@
  * Its name is unique per process (pid) and call (an atomic counter), and
  * O_EXCL makes a clash with a stale file from a crashed run a retry.  No
  * fsync: the rename gives atomicity, not durability across a power cut.
+ *
+ * On Linux the written length is allocated (fallocate) before the rename:
+ * ext4 starts writing back a file renamed over another while its blocks
+ * are still unallocated (its auto_da_alloc), which took 0.22 ms of a
+ * 786 KB image's rename; with the blocks allocated the rename takes
+ * 0.09 ms (a loop of writes and renames here: 0.30 -> 0.17 ms in all).
+ * A file system without fallocate simply keeps the old cost.
  */
+#ifdef __linux__
+#define _GNU_SOURCE   /* fallocate */
+#endif
 #include <errno.h>
 #include <fcntl.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "io/io.h"
@@ -53,6 +64,11 @@ vlenum vli_write_atomic(const char *path, vli_body body, const void *misc, char 
     vlenum e = body(f, misc, why);
     if (e == ERR_OK && (fflush(f) != 0 || ferror(f)))
         e = vli_fail(why, ERR_FILEERROR, "cannot write %s: %s", path, strerror(errno));
+#ifdef __linux__
+    struct stat st;
+    if (e == ERR_OK && fstat(fd, &st) == 0 && st.st_size > 0)
+        (void)fallocate(fd, 0, 0, st.st_size);   /* only a hint: the data is written */
+#endif
     if (fclose(f) != 0 && e == ERR_OK)
         e = vli_fail(why, ERR_FILEERROR, "cannot write %s: %s", path, strerror(errno));
     if (e == ERR_OK && rename(tmp, path) != 0)
