@@ -48,7 +48,8 @@
  *      is a rounding error off loses nothing.
  *   2. Cells (DVR).  In a block that is not transparent, a sample whose
  *      cell has all its voxels' values in a transparent gap (model/fast.c's
- *      bits) is not evaluated: its value lies between them.
+ *      bits) is not evaluated: its value lies between them.  The float DVR
+ *      tests the cells so only up to a ray's first cell that is not clear.
  *   3. Scans (fast_simd.c, AVX2).  Eight samples are reconstructed at
  *      once in float.  MIP, with an opacity that never decreases as the
  *      value grows: only those that may be the pick (not below the
@@ -1279,6 +1280,14 @@ static void dvr8_ray(fdvr *p)
     }
 }
 
+/* Whether the sample placed at fs lies in a cell whose voxels' values
+ * are all in a transparent gap (model/fast.c's bits): then it is not
+ * visible. */
+static inline int cell_clear(const vlp_fast *f, const fsample *fs)
+{
+    return f->clear[fs->cell >> 3] >> (fs->cell & 7) & 1;
+}
+
 /* Samples s .. s + valid - 1 of the ray by vlr_dvr8, the colours of those
  * whose cell lies at the volume's edge from colour_lean; 1 when the ray
  * is then opaque. */
@@ -1304,7 +1313,11 @@ static int dvr8_run(fdvr *p, long s, int valid)
  * starting past the transparent blocks (the leap table) its first sample
  * lies in.  No block walk: the view map has started the ray near its
  * first visible sample, and a lean object's ray is soon opaque (DVR
- * 512^2: 20M fewer instructions than walking every block). */
+ * 512^2: 20M fewer instructions than walking every block).  The map
+ * starts it at the first unit any line near it meets, though: the
+ * samples up to the ray's first cell that is not clear are passed over
+ * one by one first, where a call of eight found nothing visible about
+ * once a ray (DVR 512^2 5%, 256^2 4% faster, the same bytes). */
 static void dvr8_march(fdvr *p, long k)
 {
     const vlr_fast *fa = p->ob->fast;
@@ -1312,6 +1325,11 @@ static void dvr8_march(fdvr *p, long k)
     const fray *fr = p->fr;
     scan_ray(fa, fr, &p->scan);
     dvr8_ray(p);
+    for (fsample fs; f->clear && k < fr->n; k++) {
+        place(fa, fr, k, 0, &fs);
+        if (!cell_clear(f, &fs))
+            break;
+    }
     while (k < fr->n) {
         int b[3];
         block_at(fa, fr, k, b);
@@ -1327,13 +1345,6 @@ static void dvr8_march(fdvr *p, long k)
     }
 }
 
-/* Whether the sample placed at fs lies in a cell whose voxels' values
- * are all in a transparent gap (model/fast.c's bits): then it is not
- * visible. */
-static inline int cell_clear(const vlp_fast *f, const fsample *fs)
-{
-    return f->clear[fs->cell >> 3] >> (fs->cell & 7) & 1;
-}
 
 /* Sample k of the ray for voxels of type T, evaluated exactly and
  * composited; 1 when the ray is then opaque.  The march: block by block,
