@@ -9,7 +9,11 @@
  * loop first asks for them and kept, each asleep until the next loop.  A
  * render runs two loops a frame (the view map, the tiles); an empty
  * two-thread loop cost 50 us when it started and joined its thread, and
- * costs 20 us from the pool (waking a waiting thread).
+ * costs 20 us from the pool (waking a waiting thread).  (Tried: threads
+ * and callers spinning 100 us before they sleep, so that a loop soon
+ * after another finds its helper awake: DVR 256^2 1.4% faster on two
+ * threads, 512^2 no faster, as a frame's first loop comes long after the
+ * last one and still waits 35 us for its helper; not worth the spinning.)
  *
  * One loop uses the pool at a time.  A loop that finds it in use (a loop
  * inside a worker, or another application thread's loop) runs on its
