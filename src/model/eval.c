@@ -126,6 +126,15 @@ static inline void store3(double d[3], double a, double b, double c)
     d[2] = c;
 }
 
+/* q = M^-1 x for an object only scaled and moved (inv_diag). */
+static inline void diag_point(const vls_object *o, const double x[3], double q[3])
+{
+    const double(*m)[4] = o->inv.m;
+    q[0] = m[0][0] * x[0] + m[0][3];
+    q[1] = m[1][1] * x[1] + m[1][3];
+    q[2] = m[2][2] * x[2] + m[2][3];
+}
+
 /* The object-space point q = M^-1 x.  vl_mat_point written out: the
  * hottest lines (through vl_mat_point and copies, Figure 8.3 at 128^2
  * took 2442M instructions against 2225M); for an object that is only
@@ -140,9 +149,7 @@ static inline __attribute__((always_inline)) void object_point(const vls_object 
     const double(*m)[4] = o->inv.m;
     const double x0 = x[0], x1 = x[1], x2 = x[2];
     if (o->inv_diag && !raw) {
-        q[0] = m[0][0] * x0 + m[0][3];
-        q[1] = m[1][1] * x1 + m[1][3];
-        q[2] = m[2][2] * x2 + m[2][3];
+        diag_point(o, x, q);
     } else {
         q[0] = m[0][0] * x0 + m[0][1] * x1 + m[0][2] * x2 + m[0][3];
         q[1] = m[1][0] * x0 + m[1][1] * x1 + m[1][2] * x2 + m[1][3];
@@ -205,7 +212,7 @@ static void run(vlp_sample *s, int end, int need)
     run_plan(s, end, &plan);
 }
 
-static void restart(vlp_sample *s)
+static inline void restart(vlp_sample *s)
 {
     memset(s->f, 0, sizeof s->f);
     vl_v3_set(s->n, 0, 0, 0);
@@ -258,13 +265,11 @@ static int eval_line_lean(vlp_sample *s, const vls_object *o, const vlp_line *ln
         if (!(t < ln->t1))
             break;
         vl_v3_madd(x, ln->o, ln->d, t);
-        object_point(o, x, 0, q);
+        diag_point(o, x, q);
         if (!within_q(q[0], q[1], q[2], o->elo, o->ehi))
             continue;
         place(s, x, q);
-        memset(s->f, 0, sizeof s->f);
-        vl_v3_set(s->n, 0, 0, 0);
-        s->fsrc = NULL;
+        restart(s);
         s->kid_valid = 0;
         for (int j = 0; j < n; j++) {
             const vlp_op *op = &ops[s->pc = list[j]];
