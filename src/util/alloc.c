@@ -42,31 +42,24 @@ void *vl_calloc(size_t count, size_t size)
     return calloc(count ? count : 1, size ? size : 1);
 }
 
-/* count x size bytes rounded up to whole lines in *n; 0 on overflow. */
-static int line_bytes(size_t count, size_t size, size_t *n)
-{
-    if (!vl_mul_size(count ? count : 1, size ? size : 1, n) || *n > SIZE_MAX - VL_CACHE_LINE)
-        return 0;
-    *n = (*n + VL_CACHE_LINE - 1) / VL_CACHE_LINE * VL_CACHE_LINE;
-    return 1;
-}
-
-void *vl_malloc_lines(size_t count, size_t size)
+/* count x size bytes rounded up to whole lines, on a line, zeroed or not;
+ * NULL on overflow. */
+static void *alloc_lines(size_t count, size_t size, int zero)
 {
     size_t n;
-    if (should_fail() || !line_bytes(count, size, &n))
+    if (should_fail() || !vl_mul_size(count ? count : 1, size ? size : 1, &n) ||
+        n > SIZE_MAX - VL_CACHE_LINE)
         return NULL;
-    return aligned_alloc(VL_CACHE_LINE, n);
-}
-
-void *vl_calloc_lines(size_t count, size_t size)
-{
-    size_t n;
-    void *p = vl_malloc_lines(count, size);   /* NULL when the size overflows */
-    if (p && line_bytes(count, size, &n))
+    n = (n + VL_CACHE_LINE - 1) / VL_CACHE_LINE * VL_CACHE_LINE;
+    void *p = aligned_alloc(VL_CACHE_LINE, n);
+    if (p && zero)
         memset(p, 0, n);
     return p;
 }
+
+void *vl_malloc_lines(size_t count, size_t size) { return alloc_lines(count, size, 0); }
+
+void *vl_calloc_lines(size_t count, size_t size) { return alloc_lines(count, size, 1); }
 
 void *vl_realloc(void *ptr, size_t size)
 {
