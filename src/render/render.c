@@ -64,8 +64,9 @@ static void setup_object(vlr_ctx *c, vlr_obj *ob, const vls_object *o, int index
     vlr_fast_setup(c, ob);
 }
 
-/* The one object a primary ray can see, when it takes the fast path as
- * DVR or MIP (vlr_trace's shortcut), else NULL. */
+/* The one object a primary ray can see, when it takes the fast path (as
+ * DVR or MIP: the only objects that have one) for vlr_trace's shortcut,
+ * else NULL. */
 static const vlr_obj *solo_object(const vlr_ctx *c)
 {
     const vlr_obj *only = NULL;
@@ -78,7 +79,7 @@ static const vlr_obj *solo_object(const vlr_ctx *c)
             return NULL;
         only = &c->objs[i];
     }
-    return only && only->fast && (only->type == VL_DVR || only->type == VL_MIP) ? only : NULL;
+    return only && only->fast ? only : NULL;
 }
 
 int vlr_ctx_init(vlr_ctx *c, const vls_scene *s)
