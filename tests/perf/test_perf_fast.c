@@ -7,7 +7,8 @@
  * must agree within 1/255 in every channel of every pixel; the scalar
  * loops' image, and the image without the view map (VL_NOFAST=map), must
  * be the fast one's bytes (so must the image of a lone object's primary
- * rays sent through the streams, VL_NOFAST=solo: test_solo), but for the float paths (DVR eight samples at
+ * rays sent through the streams, VL_NOFAST=solo: test_solo), but for the
+ * float paths (DVR eight samples at
  * once, MIP picks), which must be seen to run where they serve and whose
  * images must be within 1/255 of the scalar loops' (a float image within
  * 1e-5).  The scenes cover DVR with and without
