@@ -1316,8 +1316,10 @@ static int dvr8_run(fdvr *p, long s, int valid)
  * 512^2: 20M fewer instructions than walking every block).  The map
  * starts it at the first unit any line near it meets, though: the
  * samples up to the ray's first cell that is not clear are passed over
- * one by one first, where a call of eight found nothing visible about
- * once a ray (DVR 512^2 5%, 256^2 4% faster, the same bytes). */
+ * first, where a call of eight found nothing visible about once a ray
+ * (DVR 512^2 5%, 256^2 4% faster, the same bytes), four at a time
+ * (vlr_walk_clear: 11 samples a ray at 512^2; one thread 16.2 -> 15.3 ms,
+ * 256^2 two threads 2.49 -> 2.39 ms, against one at a time). */
 static void dvr8_march(fdvr *p, long k)
 {
     const vlr_fast *fa = p->ob->fast;
@@ -1325,11 +1327,8 @@ static void dvr8_march(fdvr *p, long k)
     const fray *fr = p->fr;
     scan_ray(fa, fr, &p->scan);
     dvr8_ray(p);
-    for (fsample fs; f->clear && k < fr->n; k++) {
-        place(fa, fr, k, 0, &fs);
-        if (!cell_clear(f, &fs))
-            break;
-    }
+    if (f->clear)
+        k = vlr_walk_clear(fa, fr, k);
     while (k < fr->n) {
         int b[3];
         block_at(fa, fr, k, b);

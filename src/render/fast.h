@@ -202,6 +202,13 @@ void vlr_shade4(const vlr_ctx *c, const vlr_obj *ob, const double amb[3], const 
 int vlr_dvr8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc, long k, int valid,
              float rgb[3], float *acc, float kk[8], unsigned *edge);
 
+/* The first of ray fr's samples k .. fr->n - 1 that lies in a cell not
+ * clear (fr->n when none does), four samples placed at a time with
+ * place()'s arithmetic (fast.c), so the same cells; for the float DVR
+ * (at most VLR_SIMD_DIM voxels an axis, so that a cell's index fits in
+ * 32 bits) of a program with clear bits. */
+long vlr_walk_clear(const vlr_fast *fa, const fray *fr, long k);
+
 /* Whether this processor runs the scan and the shading (AVX2 and FMA). */
 int vlr_simd_ok(void);
 

@@ -452,6 +452,40 @@ DVR8 int vlr_dvr8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc, long
     return opaque;
 }
 
+/* ---- the walk to a ray's first cell that is not clear ---------------------- */
+
+__attribute__((target("avx2,fma"))) long vlr_walk_clear(const vlr_fast *fa, const fray *fr, long k)
+{
+    const vlp_fast *f = fa->pf;
+    __m256d xs[3], xd[3], cm[3], zero = _mm256_setzero_pd();
+    for (int a = 0; a < 3; a++) {
+        xs[a] = _mm256_set1_pd(fr->xs[a]);
+        xd[a] = _mm256_set1_pd(fr->xd[a]);
+        cm[a] = _mm256_set1_pd(fa->cmaxd[a]);
+    }
+    __m128i dx = _mm_set1_epi32(f->cdim[0]), dy = _mm_set1_epi32(f->cdim[1]);
+    for (; k < fr->n; k += 4) {
+        /* (double)k + j is k + j exactly (k < 2^53) */
+        __m256d kk = _mm256_add_pd(_mm256_set1_pd((double)k), _mm256_setr_pd(0, 1, 2, 3));
+        __m128i c[3];
+        for (int a = 0; a < 3; a++) {
+            /* place(): xs + k xd (a multiply, then an add: this file is
+             * not contracted), at least 0 (NaN -> 0), its cell at most
+             * the last (which lies below n - 1, place()'s upper clamp) */
+            __m256d x = _mm256_add_pd(xs[a], _mm256_mul_pd(kk, xd[a]));
+            c[a] = _mm256_cvttpd_epi32(_mm256_min_pd(_mm256_max_pd(x, zero), cm[a]));
+        }
+        __m128i cell = _mm_add_epi32(
+            _mm_mullo_epi32(_mm_add_epi32(_mm_mullo_epi32(c[2], dy), c[1]), dx), c[0]);
+        int cl[4];
+        _mm_storeu_si128((__m128i *)(void *)cl, cell);
+        for (int j = 0; j < 4; j++)
+            if (!(f->clear[cl[j] >> 3] >> (cl[j] & 7) & 1))
+                return k + j < fr->n ? k + j : fr->n;
+    }
+    return fr->n;
+}
+
 /* ---- the lean shading of four samples ---------------------------------------- */
 
 #if VLR_SHADE4
@@ -610,6 +644,11 @@ int vlr_scan_max(const vlr_scan *sc, long k, int valid, float above, float *vmax
 {
     (void)sc, (void)k, (void)valid, (void)above, (void)vmax;
     return -1;   /* not called: vlr_simd_ok() is 0 */
+}
+long vlr_walk_clear(const vlr_fast *fa, const fray *fr, long k)
+{
+    (void)fa, (void)fr, (void)k;
+    return 0;   /* not called: vlr_simd_ok() is 0 */
 }
 int vlr_dvr8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc, long k, int valid,
              float rgb[3], float *acc, float kk[8], unsigned *edge)

@@ -24,7 +24,8 @@
  * objects.  The fast path must also be the one taken (checked in the
  * object's analysis) and give the same bytes for any number of threads.
  * Apart, the cells' bits and the fine grid the fast path skips by are
- * checked against their definition (test_clear_cells).
+ * checked against their definition, and the float DVR's walk to a ray's
+ * first cell that is not clear against the bits (test_clear_cells).
  */
 #include "api/api.h"
 #include "model/eval.h"
@@ -588,6 +589,58 @@ static size_t voxel(const int n[3], int i, int j, int k)
     return ((size_t)k * (size_t)n[1] + (size_t)j) * (size_t)n[0] + (size_t)i;
 }
 
+/* The cell of point x of a volume of n voxels an axis: per axis the
+ * coordinate clamped to the voxels (NaN -> 0) and its cell, the last
+ * cell's for the last voxel. */
+static size_t cell_of(const int n[3], const double x[3])
+{
+    size_t cell = 0;
+    for (int a = 2; a >= 0; a--) {
+        double c = x[a] > 0 ? (x[a] < n[a] - 1 ? x[a] : n[a] - 1) : 0;
+        int last = n[a] > 1 ? n[a] - 2 : 0, i = (int)c < last ? (int)c : last;
+        cell = cell * (size_t)(n[a] > 1 ? n[a] - 1 : 1) + (size_t)i;
+    }
+    return cell;
+}
+
+/* vlr_walk_clear (the float DVR's way to a ray's first cell that is not
+ * clear) against the cells' bits sample by sample, for rays of every
+ * direction starting inside, outside and at the volume's faces, along an
+ * axis too, of up to 300 samples from any first one. */
+static void walk_check(const vlp_fast *f, const int n[3])
+{
+    if (!vlr_simd_ok())
+        return;
+    vlr_fast fa = {.pf = f};
+    for (int a = 0; a < 3; a++) {
+        fa.hi[a] = n[a] - 1;
+        fa.cmaxd[a] = n[a] > 1 ? n[a] - 2 : 0;
+    }
+    unsigned seed = 7;
+    for (int r = 0; r < 3000; r++) {
+        fray fr;
+        for (int a = 0; a < 3; a++) {
+            fr.xs[a] = (rt_rand(&seed) / 255.0) * (n[a] + 6) - 3;
+            fr.xd[a] = r % 7 == a ? 0 : (rt_rand(&seed) / 255.0 - 0.5) * 3;
+        }
+        fr.n = 1 + rt_rand(&seed) % 300;
+        long k0 = rt_rand(&seed) % 40, want = k0;
+        for (; want < fr.n; want++) {
+            double x[3];
+            for (int a = 0; a < 3; a++)
+                x[a] = fr.xs[a] + (double)want * fr.xd[a];
+            size_t cell = cell_of(n, x);
+            if (!(f->clear[cell >> 3] >> (cell & 7) & 1))
+                break;
+        }
+        want = want < fr.n ? want : fr.n;   /* fr.n when k0 is past the end */
+        long got = vlr_walk_clear(&fa, &fr, k0);
+        if (got != want)
+            fail_msg("%d x %d x %d: ray %d from sample %ld: the walk stops at %ld, the cells at %ld",
+                     n[0], n[1], n[2], r, k0, got, want);
+    }
+}
+
 /* The cells' bits and the blocks' bounds (model/fast.c) against their
  * definitions, for volumes wide enough to be taken in two runs, one voxel
  * thin along each axis, and the usual one: with the opacity 0 up to 25
@@ -658,6 +711,7 @@ static void test_clear_cells(void **state)
             marked += fine[m];
         }
         assert_int_equal(f->n_fine, marked);
+        walk_check(f, n);
         /* the view map's rows of bits: the fine units along x and along y */
         const int *ud = f->udim;
         assert_memory_equal(ud, f->fdim, sizeof f->fdim);
