@@ -1327,12 +1327,17 @@ static void dvr8_march(fdvr *p, long k)
     const fray *fr = p->fr;
     scan_ray(fa, fr, &p->scan);
     dvr8_ray(p);
-    if (f->clear)
+    /* a cell that is not clear lies in a block that is not transparent
+     * (its bound takes the cell's voxels): no leap from the walk's end */
+    int walked = f->clear != NULL;
+    if (walked)
         k = vlr_walk_clear(fa, fr, k);
-    while (k < fr->n) {
-        int b[3];
-        block_at(fa, fr, k, b);
-        int r = f->leap[block_index(f, b)];
+    for (; k < fr->n; walked = 0) {
+        int b[3], r = 0;
+        if (!walked) {
+            block_at(fa, fr, k, b);
+            r = f->leap[block_index(f, b)];
+        }
         if (r) {
             k = leave_cube(fa, fr, k, b, r);
             continue;
