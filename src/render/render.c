@@ -202,7 +202,9 @@ static void pixel(const image_job *j, vlr_worker *w, int x, int y, int empty, un
             float rgb[3] = {0, 0, 0}, a = 0;
             if (!empty) {
                 vlr_ray r;
-                vlr_camera_ray(&c->cam, x + (sx + 0.5) / ss, y + (sy + 0.5) / ss, &r);
+                /* (s + 0.5) / ss is 0.5 for ss = 1 (no division on the common path) */
+                double ox = ss == 1 ? 0.5 : (sx + 0.5) / ss, oy = ss == 1 ? 0.5 : (sy + 0.5) / ss;
+                vlr_camera_ray(&c->cam, x + ox, y + oy, &r);
                 vlr_trace(w, &r, 0, -1, rgb, &a);
             }
             for (int k = 0; k < 3; k++)
