@@ -612,12 +612,14 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
      * points of a far zoomed-out view would agree in most of their
      * digits) */
     const double ext[3][2] = {{0, 0}, {c->cam.w, 0}, {0, c->cam.h}};
-    double uv[3][2], step[2][2];
+    double uv[3][2], step[2][2], mag = 0;   /* the largest voxel coordinate taken */
     for (int k = 0; k < 3; k++) {
         double p[3], x[3];
         vlr_camera_window(&c->cam, ext[k][0], ext[k][1], p);
         to_voxels(fa, p, x);
         line_uv(vm, x, uv[k]);
+        for (int a = 0; a < 3; a++)
+            mag = fmax(mag, fmax(fabs(x[a]), f->dim[a] + 2.0));
     }
     for (int i = 0; i < 2; i++) {
         step[0][i] = (uv[1][i] - uv[0][i]) / c->cam.w;
@@ -642,6 +644,14 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     while ((r[1] - r[0]) / vm->h * ((r[3] - r[2]) / vm->h) > (vm->h < 2 ? fine : 1 << 22))
         vm->h *= 2;
     vm->inv_h = 1 / vm->h;
+    /* a ray's (u, v) and the map of the pixels' differ by the rounding of
+     * a few dozen operations on coordinates up to mag (the window's
+     * corners', the volume's; a ray's first sample lies in the volume):
+     * well within 1e-12 mag, and a 64th of a cell besides.  (A cell on
+     * each side, as was, traced 14656 rays of DVR 256^2 where 13280 are
+     * left; the rays' own rectangle, half a pixel in from the block's,
+     * leaves 13056.) */
+    vm->slack = 1.0 / 64 + 1e-12 * mag * vm->inv_h;
     vm->gu = (int)((r[1] - r[0]) / vm->h) + 1;
     vm->gv = (int)((r[3] - r[2]) / vm->h) + 1;
     size_t cells = (size_t)vm->gu * (size_t)vm->gv;
@@ -732,11 +742,11 @@ static ptrdiff_t vmap_cell(const vlr_vmap *vm, const double x[3])
 }
 
 /* The view's rays through the image rectangle x0 .. x1 x y0 .. y1 (pixel
- * units) are an affine function of the pixel position (camera.c's window
- * point; the origin's shift along the view changes neither u nor v), so
- * their (u, v) lie within the corners' bounding box, which the map of the
- * pixels gives: a cell more on each side covers its rounding (and the
- * rays themselves lie half a sub-pixel inside the rectangle). */
+ * units, where the rays pass) are an affine function of the pixel
+ * position (camera.c's window point; the origin's shift along the view
+ * changes neither u nor v), so their (u, v) lie within the corners'
+ * bounding box, which the map of the pixels gives, widened by its
+ * rounding (vm->slack). */
 int vlr_fast_block_misses(const vlr_obj *ob, double x0, double y0, double x1, double y1)
 {
     const vlr_vmap *vm = ob->fast ? ob->fast->vmap : NULL;
@@ -751,8 +761,8 @@ int vlr_fast_block_misses(const vlr_obj *ob, double x0, double y0, double x1, do
         if (!isfinite(lo[i]) || !isfinite(hi[i]))
             return 0;
     }
-    double u0 = floor(lo[0]) - 1, u1 = floor(hi[0]) + 1;
-    double v0 = floor(lo[1]) - 1, v1 = floor(hi[1]) + 1;
+    double u0 = floor(lo[0] - vm->slack), u1 = floor(hi[0] + vm->slack);
+    double v0 = floor(lo[1] - vm->slack), v1 = floor(hi[1] + vm->slack);
     if (u1 < 0 || v1 < 0 || u0 >= vm->gu || v0 >= vm->gv)
         return 1;   /* off the grid: past every unit */
     return !vmap_count(vm, u0 > 0 ? (int)u0 : 0, u1 < vm->gu - 1 ? (int)u1 : vm->gu - 1,

@@ -76,6 +76,8 @@ typedef struct vlr_vmap {
                                      both are not empty (a summed-area table) */
     double pix[3][2];             /* (u, v) of the line through the window at pixel (0, 0),
                                      and its change a pixel along x and along y */
+    double slack;                 /* how far (cells) a ray's (u, v) may lie from that
+                                     map of the pixels' by rounding */
 } vlr_vmap;
 
 #define VLR_FAST_LIGHTS 8

@@ -225,18 +225,21 @@ static void pixel(const image_job *j, vlr_worker *w, int x, int y, int empty, un
 #define VLR_BLOCK 4
 
 /* Whether every ray of the view through the image rectangle x0 .. x1 x
- * y0 .. y1 meets nothing: for each object the view's rays see, the
- * rectangle lies outside its box's footprint, or its view map says so. */
-static int block_empty(const vlr_ctx *c, int x0, int y0, int x1, int y1)
+ * y0 .. y1 (ss x ss rays a pixel) meets nothing: for each object the
+ * view's rays see, the rectangle lies outside its box's footprint, or its
+ * view map says so of the rectangle the rays pass through, half a ray's
+ * spacing in from the block's edges. */
+static int block_empty(const vlr_ctx *c, int ss, int x0, int y0, int x1, int y1)
 {
     if (!c->cam.ortho)
         return 0;
+    double in = 0.5 / ss;
     for (int i = 0; i < c->n_objs; i++) {
         const vlr_obj *ob = &c->objs[i];
         const double *r = ob->prect;
         if (!(ob->toggles & VL_VISIBLE) || x1 < r[0] || x0 > r[1] || y1 < r[2] || y0 > r[3])
             continue;
-        if (!vlr_fast_block_misses(ob, x0, y0, x1, y1))
+        if (!vlr_fast_block_misses(ob, x0 + in, y0 + in, x1 - in, y1 - in))
             return 0;
     }
     return 1;
@@ -253,7 +256,7 @@ static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
         for (int bx = x0; bx < x1; bx += VLR_BLOCK) {
             int ex = bx + VLR_BLOCK < x1 ? bx + VLR_BLOCK : x1;
             int ey = by + VLR_BLOCK < y1 ? by + VLR_BLOCK : y1;
-            int empty = block_empty(j->c, bx, by, ex, ey);
+            int empty = block_empty(j->c, j->ss, bx, by, ex, ey);
             if (empty && j->miss_zero)
                 continue;
             for (int y = by; y < ey; y++)

@@ -222,6 +222,44 @@ static double exponent(const scene *sc)
  * map of cells finer than 2 voxels. */
 enum { P_FOUR = 1, P_SCAN = 2, P_GAP = 4, P_F8 = 8, P_M8 = 16, P_FINE = 32, P_SOLO = 64 };
 
+/* The view map's answer for a rectangle of one ray's point against the
+ * cell the ray's first sample lies in, found here from the map's
+ * definition (render/fast.h's vlr_vmap): a ray whose cell is not empty
+ * must never be said to miss, whatever the rounding of the map of the
+ * pixels.  Rays four a pixel each way, where the view's rays pass and
+ * between. */
+static void map_check(const vlr_ctx *c, const vlr_obj *ob)
+{
+    const vlr_fast *fa = ob->fast;
+    const vlr_vmap *vm = fa->vmap;
+    int seen = 0;
+    for (int j = 0; j < 4 * H; j++)
+        for (int i = 0; i < 4 * W; i++) {
+            double px = (i + 0.5) / 4, py = (j + 0.5) / 4, t0, t1, p[3], x[3];
+            vlr_ray r;
+            vlr_camera_ray(&c->cam, px, py, &r);
+            if (!vlr_clip_obj(ob, &r, &t0, &t1, NULL, NULL))
+                continue;
+            vl_v3_madd(p, r.o, r.d, t0 + 0.5 * ob->step);
+            for (int a = 0; a < 3; a++) {
+                const double *w = fa->w2v[a];
+                x[a] = w[0] * p[0] + w[1] * p[1] + w[2] * p[2] + w[3];
+            }
+            double u = (x[vm->a] - vm->ra * x[vm->m] - vm->u0) * vm->inv_h;
+            double v = (x[vm->b] - vm->rb * x[vm->m] - vm->v0) * vm->inv_h;
+            if (!(u >= 0 && u < vm->gu && v >= 0 && v < vm->gv))
+                continue;
+            size_t cell = (size_t)v * (size_t)vm->gu + (size_t)u;
+            if (vm->lo[cell] > vm->hi[cell])
+                continue;
+            seen++;
+            if (vlr_fast_block_misses(ob, px, py, px, py))
+                fail_msg("the ray at (%g, %g) meets map cell %zu, but the map says it misses", px, py,
+                         cell);
+        }
+    assert_true(seen > 0);
+}
+
 /* Render sc with VL_NOFAST = nofast (NULL: unset) on `threads` threads;
  * the pixels (malloc'd).  fast: whether the object took the fast path;
  * paths: the P_ bits. */
@@ -303,6 +341,8 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
     assert_true(vls_prepare(vla_g.scene));
     assert_true(vlr_ctx_init(&c, vla_g.scene));
     const vlr_fast *fa = c.objs[0].fast;
+    if (fa && fa->vmap)
+        map_check(&c, &c.objs[0]);
     *paths = !fa ? 0
                  : (fa->shade4 ? P_FOUR : 0) | (fa->simd_dvr ? P_SCAN : 0) |
                        (fa->pf->n_gap > 0 ? P_GAP : 0) | (fa->dvr8 ? P_F8 : 0) |
