@@ -373,8 +373,10 @@ static void vmap_uv(const vlr_vmap *vm, const double x[3], double uv[2])
     uv[1] = (uv[1] - vm->v0) * vm->inv_h;
 }
 
-/* The box unit u's samples lie in, with a voxel to spare for rounding;
- * the edge units take what the clamping brings (up to half a voxel out).
+/* The box unit u's samples lie in, with a 64th of a voxel to spare for
+ * the rounding of their coordinates (at most an ulp of a few hundred, or
+ * thousand); the edge units take what the clamping brings (up to half a
+ * voxel out), with a voxel to spare.
  * The units a view map is made of (model/fast.h's udim, urow) are the
  * fine grid's (DVR, with the cells' bits: a unit holds a visible sample
  * only where a cell is not clear) or the blocks (one holds one only where
@@ -386,8 +388,8 @@ static void unit_box(const vlp_fast *f, const int u[3], double lo[3], double hi[
     const int *dim = f->udim;
     double s = f->fine ? VLP_FAST_FINE : VLP_FAST_BLOCK;
     for (int a = 0; a < 3; a++) {
-        lo[a] = u[a] > 0 ? u[a] * s - 1 : -2;
-        hi[a] = u[a] + 1 < dim[a] ? (u[a] + 1) * s + 1 : f->dim[a] + 1.0;
+        lo[a] = u[a] > 0 ? u[a] * s - 1.0 / 64 : -2;
+        hi[a] = u[a] + 1 < dim[a] ? (u[a] + 1) * s + 1.0 / 64 : f->dim[a] + 1.0;
     }
 }
 
@@ -565,8 +567,11 @@ static void f8ray_make(const vlr_ctx *c, const fshade *sh, vlr_f8ray *r)
  * instructions for a 128^2 x 84 volume, whatever the image size); a ray
  * then starts at the first unit it can meet instead of walking every
  * block from the object's face, and a ray that meets none stops at once.
- * The box coordinates are whole numbers (units, with a voxel to spare),
- * so the floats of the map hold them exactly.  What the view's rays
+ * The box coordinates are whole numbers and 64ths (units, with a little
+ * to spare: unit_box), so the floats of the map hold them exactly.  (A
+ * voxel to spare on every side, as was, took four times the footprint of
+ * a unit of two cells: DVR 256^2 and 512^2 on two threads 3.5% and 3.9%
+ * slower, the same bytes.)  What the view's rays
  * share, their shading terms and sample step, is made here too. */
 void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
 {

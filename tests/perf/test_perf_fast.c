@@ -25,7 +25,8 @@
  * object's analysis) and give the same bytes for any number of threads.
  * Apart, the cells' bits and the fine grid the fast path skips by are
  * checked against their definition, and the float DVR's walk to a ray's
- * first cell that is not clear against the bits (test_clear_cells).
+ * first cell that is not clear against the bits (test_clear_cells); so
+ * is each scene's view map, ray by ray (map_check).
  */
 #include "api/api.h"
 #include "model/eval.h"
@@ -222,35 +223,60 @@ static double exponent(const scene *sc)
  * map of cells finer than 2 voxels. */
 enum { P_FOUR = 1, P_SCAN = 2, P_GAP = 4, P_F8 = 8, P_M8 = 16, P_FINE = 32, P_SOLO = 64 };
 
-/* The view map's answer for a rectangle of one ray's point against the
- * cell the ray's first sample lies in, found here from the map's
- * definition (render/fast.h's vlr_vmap): a ray whose cell is not empty
- * must never be said to miss, whatever the rounding of the map of the
- * pixels.  Rays four a pixel each way, where the view's rays pass and
- * between. */
+/* Whether unit u of the view map (model/fast.h's urow) is not empty. */
+static int unit_full(const vlp_fast *f, const int u[3])
+{
+    size_t bit = ((size_t)u[2] * (size_t)f->udim[1] + (size_t)u[1]) * (size_t)f->udim[0] + (size_t)u[0];
+    return f->urow[0][bit >> 6] >> (bit & 63) & 1;
+}
+
+/* The view map against its definition (render/fast.h's vlr_vmap), found
+ * here for rays four a pixel each way, where the view's rays pass and
+ * between: every sample of a ray that lies in a unit that is not empty
+ * (by its cell: the clamped coordinate's floor, at most the last cell)
+ * lies within the range of x[m] the map keeps for the cell of the ray's
+ * line, and the map of the pixels never says that a ray whose cell is
+ * not empty misses (a rectangle of its one point), whatever its
+ * rounding. */
 static void map_check(const vlr_ctx *c, const vlr_obj *ob)
 {
     const vlr_fast *fa = ob->fast;
     const vlr_vmap *vm = fa->vmap;
+    const vlp_fast *f = fa->pf;
+    const int us = f->fine ? VLP_FAST_FINE : VLP_FAST_BLOCK;
     int seen = 0;
     for (int j = 0; j < 4 * H; j++)
         for (int i = 0; i < 4 * W; i++) {
-            double px = (i + 0.5) / 4, py = (j + 0.5) / 4, t0, t1, p[3], x[3];
+            double px = (i + 0.5) / 4, py = (j + 0.5) / 4, t0, t1, p[3], x[3], xd[3], s = ob->step;
             vlr_ray r;
             vlr_camera_ray(&c->cam, px, py, &r);
             if (!vlr_clip_obj(ob, &r, &t0, &t1, NULL, NULL))
                 continue;
-            vl_v3_madd(p, r.o, r.d, t0 + 0.5 * ob->step);
+            vl_v3_madd(p, r.o, r.d, t0 + 0.5 * s);
             for (int a = 0; a < 3; a++) {
                 const double *w = fa->w2v[a];
                 x[a] = w[0] * p[0] + w[1] * p[1] + w[2] * p[2] + w[3];
+                xd[a] = s * (w[0] * r.d[0] + w[1] * r.d[1] + w[2] * r.d[2]);
             }
             double u = (x[vm->a] - vm->ra * x[vm->m] - vm->u0) * vm->inv_h;
             double v = (x[vm->b] - vm->rb * x[vm->m] - vm->v0) * vm->inv_h;
-            if (!(u >= 0 && u < vm->gu && v >= 0 && v < vm->gv))
-                continue;
-            size_t cell = (size_t)v * (size_t)vm->gu + (size_t)u;
-            if (vm->lo[cell] > vm->hi[cell])
+            int on = u >= 0 && u < vm->gu && v >= 0 && v < vm->gv;
+            size_t cell = on ? (size_t)v * (size_t)vm->gu + (size_t)u : 0;
+            float lo = on ? vm->lo[cell] : INFINITY, hi = on ? vm->hi[cell] : -INFINITY;
+            for (long k = 0; t0 + ((double)k + 0.5) * s < t1; k++) {
+                double y[3];
+                int un[3];
+                for (int a = 0; a < 3; a++) {
+                    y[a] = x[a] + (double)k * xd[a];
+                    double cl = y[a] > 0 ? (y[a] < fa->hi[a] ? y[a] : fa->hi[a]) : 0;
+                    un[a] = ((int)cl < fa->cmax[a] ? (int)cl : fa->cmax[a]) / us;
+                }
+                if (unit_full(f, un) && !(lo <= y[vm->m] && y[vm->m] <= hi))
+                    fail_msg("the ray at (%g, %g): sample %ld (%g %g %g) lies in unit (%d %d %d), "
+                             "not empty, outside its map cell's range %g .. %g", px, py, k, y[0], y[1],
+                             y[2], un[0], un[1], un[2], lo, hi);
+            }
+            if (!(lo <= hi))
                 continue;
             seen++;
             if (vlr_fast_block_misses(ob, px, py, px, py))
