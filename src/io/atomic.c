@@ -17,6 +17,15 @@
  * 786 KB image's rename; with the blocks allocated the rename takes
  * 0.09 ms (a loop of writes and renames here: 0.30 -> 0.17 ms in all).
  * A file system without fallocate simply keeps the old cost.
+ *
+ * The file the rename replaces is freed when its last reference goes:
+ * in the rename itself, which took 0.15 - 0.2 ms of a 0.2 - 0.8 MB
+ * image's write on ext4 (0.007 ms with the old file held).  On Linux an
+ * O_PATH descriptor of it, taken just before, holds it, and a helper
+ * thread closes that descriptor (vl_close_later): the writer returns once
+ * the new file is in place, and no name is left behind.  O_PATH opens
+ * nothing (a FIFO or a device in the way is neither waited for nor
+ * touched); O_NOFOLLOW, as the rename replaces a symbolic link itself.
  */
 #ifdef __linux__
 #define _GNU_SOURCE   /* fallocate */
@@ -71,8 +80,15 @@ vlenum vli_write_atomic(const char *path, vli_body body, const void *misc, char 
 #endif
     if (fclose(f) != 0 && e == ERR_OK)
         e = vli_fail(why, ERR_FILEERROR, "cannot write %s: %s", path, strerror(errno));
+#ifdef O_PATH
+    int old = e == ERR_OK ? open(path, O_PATH | O_NOFOLLOW | O_CLOEXEC) : -1;
+#endif
     if (e == ERR_OK && rename(tmp, path) != 0)
         e = vli_fail(why, ERR_FILEERROR, "cannot replace %s: %s", path, strerror(errno));
+#ifdef O_PATH
+    if (old >= 0)
+        vl_close_later(old);
+#endif
     if (e != ERR_OK)
         unlink(tmp);
     vl_free(tmp);

@@ -22,6 +22,13 @@
  * and stay until the process exits: libvlib.so is never unloaded
  * (-z nodelete).  A child of fork() starts with an empty pool; forking
  * inside a field function or any callback of a render is not supported.
+ *
+ * Apart from the pool, one more thread, the closer, started at its first
+ * use and kept in the same way, closes the descriptors vl_close_later
+ * hands it: the last reference to a file whose name is gone frees its
+ * blocks as it goes (an image of 0.2 to 0.8 MB replaced on ext4: 0.15 to
+ * 0.2 ms, most of its write), which the writer need not wait for
+ * (io/atomic.c).
  */
 #include <pthread.h>
 #include <signal.h>
@@ -109,32 +116,40 @@ static void pool_after_fork(void)
 
 static void pool_register(void) { pthread_atfork(NULL, NULL, pool_after_fork); }
 
+/* Start a detached thread running fn(arg), every signal blocked in it (a
+ * thread starts with its creator's mask); 0 when it cannot be started. */
+static int spawn(void *(*fn)(void *), void *arg)
+{
+    pthread_attr_t at;
+    if (pthread_attr_init(&at) != 0)
+        return 0;
+    pthread_attr_setdetachstate(&at, PTHREAD_CREATE_DETACHED);
+    sigset_t all, old;
+    sigfillset(&all);
+    pthread_sigmask(SIG_SETMASK, &all, &old);
+    pthread_t t;
+    int ok = pthread_create(&t, &at, fn, arg) == 0;
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    pthread_attr_destroy(&at);
+    return ok;
+}
+
 /* Grow the pool towards n threads (lock held); a thread that cannot be
  * started leaves the pool smaller, and its share to the others. */
 static void pool_grow(int n)
 {
     pthread_once(&pool.once, pool_register);
-    pthread_attr_t at;
-    if (pool.size >= n || pthread_attr_init(&at) != 0)
-        return;
-    pthread_attr_setdetachstate(&at, PTHREAD_CREATE_DETACHED);
-    sigset_t all, old;   /* a thread starts with its creator's mask: none may reach it */
-    sigfillset(&all);
-    pthread_sigmask(SIG_SETMASK, &all, &old);
     while (pool.size < n) {
         slot *s = &pool.s[pool.size + 1];
-        pthread_t t;
         s->go = s->seen = 0;
         if (pthread_cond_init(&s->wake, NULL) != 0)
             break;
-        if (pthread_create(&t, &at, pool_thread, s) != 0) {
+        if (!spawn(pool_thread, s)) {
             pthread_cond_destroy(&s->wake);
             break;
         }
         pool.size++;
     }
-    pthread_sigmask(SIG_SETMASK, &old, NULL);
-    pthread_attr_destroy(&at);
 }
 
 void vl_parallel_for(int n, int threads, void (*fn)(void *ctx, int item), void *ctx)
@@ -163,4 +178,66 @@ void vl_parallel_for(int n, int threads, void (*fn)(void *ctx, int item), void *
         pthread_cond_wait(&pool.idle, &pool.lock);
     pthread_mutex_unlock(&pool.lock);
     pthread_mutex_unlock(&pool.use);
+}
+
+/* ---- the closer ---------------------------------------------------------- */
+
+#define CLOSER_MAX 64   /* waiting at most; past that the caller closes */
+
+static struct {
+    pthread_mutex_t lock;
+    pthread_cond_t wake;
+    int fd[CLOSER_MAX], n;
+    int started;                  /* the thread runs in this process */
+    pthread_once_t once;
+} closer = {PTHREAD_MUTEX_INITIALIZER, PTHREAD_COND_INITIALIZER, .once = PTHREAD_ONCE_INIT};
+
+static void *closer_thread(void *arg)
+{
+    (void)arg;
+    pthread_mutex_lock(&closer.lock);
+    for (;;) {
+        while (!closer.n)
+            pthread_cond_wait(&closer.wake, &closer.lock);
+        int fd = closer.fd[--closer.n];
+        pthread_mutex_unlock(&closer.lock);
+        close(fd);
+        pthread_mutex_lock(&closer.lock);
+    }
+    return NULL;
+}
+
+/* fork() copies only the calling thread, with the lock held across it (so
+ * the list is whole): the child closes its copies of the descriptors
+ * waiting and starts its own closer when it needs one. */
+static void closer_before_fork(void) { pthread_mutex_lock(&closer.lock); }
+static void closer_parent_fork(void) { pthread_mutex_unlock(&closer.lock); }
+static void closer_child_fork(void)
+{
+    for (int i = 0; i < closer.n; i++)
+        close(closer.fd[i]);
+    closer.n = closer.started = 0;
+    closer.lock = (pthread_mutex_t)PTHREAD_MUTEX_INITIALIZER;
+    closer.wake = (pthread_cond_t)PTHREAD_COND_INITIALIZER;
+}
+
+static void closer_register(void)
+{
+    pthread_atfork(closer_before_fork, closer_parent_fork, closer_child_fork);
+}
+
+void vl_close_later(int fd)
+{
+    pthread_once(&closer.once, closer_register);
+    pthread_mutex_lock(&closer.lock);
+    if (!closer.started)
+        closer.started = spawn(closer_thread, NULL);
+    if (closer.started && closer.n < CLOSER_MAX) {
+        closer.fd[closer.n++] = fd;
+        pthread_mutex_unlock(&closer.lock);
+        pthread_cond_signal(&closer.wake);
+        return;
+    }
+    pthread_mutex_unlock(&closer.lock);
+    close(fd);
 }

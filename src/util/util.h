@@ -97,6 +97,10 @@ int vl_thread_count(void);
  * while another thread's loop runs, runs on its caller alone.  So an item
  * must never wait for another. */
 void vl_parallel_for(int n, int threads, void (*fn)(void *ctx, int item), void *ctx);
+/* Close descriptor fd soon, on a helper thread (threads.c), so that the
+ * caller does not wait for what the close frees; at once when no helper
+ * can run. */
+void vl_close_later(int fd);
 
 static inline double vl_clamp(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
 

@@ -3,14 +3,18 @@
  * trips of every type, byte order and channel count checked against the
  * bytes on disk; hand-written headers (comments, optional entries left
  * out, data that looks like text); corrupt, truncated and overflowing
- * headers; failed writes that must leave an earlier file intact.
+ * headers; failed writes that must leave an earlier file intact; writes
+ * that replace a file, a FIFO or a symbolic link whole and keep nothing
+ * of it open.
  */
+#include <dirent.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "fault/fault.h"
@@ -473,6 +477,68 @@ static void test_out_of_memory(void **state)
     free(data);
 }
 
+/* Descriptors the process has open (Linux: /proc/self/fd; -1 without). */
+static int open_fds(void)
+{
+    DIR *d = opendir("/proc/self/fd");
+    if (!d)
+        return -1;
+    int n = 0;
+    for (struct dirent *e; (e = readdir(d));)
+        n += e->d_name[0] != '.';
+    closedir(d);
+    return n;
+}
+
+/* Each write replaces what is at its path whole: the file written before
+ * (three times over), a FIFO (not waited for: nothing reads it) and a
+ * symbolic link (the link itself, what it names left as it was).  What
+ * each replaced is held open only until a helper thread closes it
+ * (io/atomic.c): within seconds the process has as many descriptors open
+ * as before. */
+static void test_replace(void **state)
+{
+    (void)state;
+    vli_vlb h = {{2, 2, 1}, 1, VL_UINT8, VL_BIG, {1, 1, 1}, 0, 0, 0, 1, 0, 0};
+    int before = open_fds();
+    const char *path = vlt_path("again.vlb");
+    for (int i = 0; i < 3; i++) {
+        const unsigned char data[4] = {(unsigned char)i, 1, 2, 3};
+        assert_int_equal(vli_vlb_write(path, &h, data, NULL), ERR_OK);
+        vld_dataset *d = NULL;
+        int k = -1;
+        assert_int_equal(vli_load(path, &d, &k, NULL), ERR_OK);
+        assert_true(vld_voxel(&d[0], 0, 0, 0) == i);
+        free_all(d, k);
+    }
+    struct stat st;
+    const char *fifo = vlt_path("fifo.vlb");
+    assert_int_equal(mkfifo(fifo, 0644), 0);
+    alarm(20);   /* a write that waited for a reader would hang: fail instead */
+    assert_int_equal(vli_vlb_write(fifo, &h, four, NULL), ERR_OK);
+    alarm(0);
+    assert_int_equal(lstat(fifo, &st), 0);
+    assert_true(S_ISREG(st.st_mode));
+    const char *link = vlt_path("link.vlb"), *named = vlt_path("named");
+    assert_true(vlt_write_file(named, "kept", 4));
+    assert_int_equal(symlink(named, link), 0);
+    assert_int_equal(vli_vlb_write(link, &h, four, NULL), ERR_OK);
+    assert_int_equal(lstat(link, &st), 0);
+    assert_true(S_ISREG(st.st_mode));
+    size_t len;
+    char *kept = vlt_read_file(named, &len);
+    assert_true(len == 4 && memcmp(kept, "kept", 4) == 0);
+    free(kept);
+    flt_no_temporaries(vlt_dir());
+    int now = open_fds();
+    for (int t = 0; t < 2000 && now != before; t++) {
+        struct timespec pause = {0, 5000000};
+        nanosleep(&pause, NULL);
+        now = open_fds();
+    }
+    assert_int_equal(now, before);
+}
+
 static void test_failed_writes(void **state)
 {
     (void)state;
@@ -542,6 +608,7 @@ int main(void)
         cmocka_unit_test(test_overflow_and_missing),
         cmocka_unit_test(test_out_of_memory),
         cmocka_unit_test(test_failed_writes),
+        cmocka_unit_test(test_replace),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

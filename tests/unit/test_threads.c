@@ -4,9 +4,13 @@
  * the same thread from loop to loop, loops follow one
  * another without a lost wake-up, a loop inside an item runs (on its
  * caller) instead of waiting for the pool it is in, and a child of fork()
- * gets threads of its own.  Also built with ThreadSanitizer (make
- * check-tsan), which leaves the fork out.
+ * gets threads of its own.  vl_close_later closes every descriptor it is
+ * given, more than it keeps waiting too, and in a child of fork().  Also
+ * built with ThreadSanitizer (make check-tsan), which leaves the forks
+ * out.
  */
+#include <errno.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <stdatomic.h>
 #include <sys/wait.h>
@@ -149,6 +153,54 @@ static void test_fork_child_has_threads(void **state)
     assert_int_equal(WEXITSTATUS(status), 0);
 }
 
+/* Hand n descriptors of /dev/null to vl_close_later; 1 when all of them
+ * are closed within ten seconds. */
+static int closes_all(int n)
+{
+    int fd[200];
+    for (int i = 0; i < n; i++)
+        if ((fd[i] = open("/dev/null", O_RDONLY | O_CLOEXEC)) < 0)
+            return 0;
+    for (int i = 0; i < n; i++)
+        vl_close_later(fd[i]);
+    for (int t = 0; t < 10000; t++) {
+        int open_ = 0;   /* nothing else opens descriptors meanwhile: the numbers stay theirs */
+        for (int i = 0; i < n; i++)
+            open_ += fcntl(fd[i], F_GETFD) != -1 || errno != EBADF;
+        if (!open_)
+            return 1;
+        struct timespec ms = {0, 1000000};
+        nanosleep(&ms, NULL);
+    }
+    return 0;
+}
+
+static void test_close_later(void **state)
+{
+    (void)state;
+    assert_true(closes_all(1));
+    assert_true(closes_all(200));   /* more than wait at once: the rest closed at once */
+}
+
+static void test_fork_child_closes(void **state)
+{
+    (void)state;
+#if defined(__SANITIZE_THREAD__)
+    skip();
+#endif
+    assert_true(closes_all(3));   /* the closer runs in the parent */
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        alarm(20);
+        _exit(closes_all(3) ? 0 : 1);
+    }
+    int status = 0;
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -157,6 +209,8 @@ int main(void)
         cmocka_unit_test(test_loops_back_to_back),
         cmocka_unit_test(test_loop_inside_a_loop),
         cmocka_unit_test(test_fork_child_has_threads),
+        cmocka_unit_test(test_close_later),
+        cmocka_unit_test(test_fork_child_closes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
