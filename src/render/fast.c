@@ -103,7 +103,14 @@
  * in vlr_dvr8, the eight samples' cells' bits gathered first, to return
  * when all are clear (a third of the calls at 512^2 return so, 2% faster
  * on one thread, up to 2% slower on two); a ray's view test (vlr_view_ray)
- * made once for fray_narrow and fshade_init (no faster).  The MIP bound
+ * made once for fray_narrow and fshade_init (no faster); the colours of
+ * a ray's inner samples made eight at a time across its calls of eight,
+ * the lanes packed in registers (no faster; 20% slower where the shading
+ * was not inlined); the voxels of the scans and the gradient read by
+ * scalar loads set as lanes instead of gathers, which take 14 cycles for
+ * eight on AMD Zen 4 against 6 (MIP 512^2 2%, DVR under 1% faster: not
+ * worth the bet on other processors); vlr_dvr8's reconstruction forced
+ * inline (DVR 2.5%, MIP 4.5% slower).  The MIP bound
  * per cell above would drop 30% of the sixteen-sample runs the march
  * scans at 512^2, 38% of the scans of eight.)
  *
@@ -1333,8 +1340,8 @@ static int dvr8_run(fdvr *p, long s, int valid)
  * samples up to the ray's first cell that is not clear are passed over
  * first, where a call of eight found nothing visible about once a ray
  * (DVR 512^2 5%, 256^2 4% faster, the same bytes), four at a time
- * (vlr_walk_clear: 11 samples a ray at 512^2; one thread 16.2 -> 15.3 ms,
- * 256^2 two threads 2.49 -> 2.39 ms, against one at a time). */
+ * (vlr_walk_clear; against one at a time, 512^2 one thread 16.2 -> 15.3
+ * ms, 256^2 two threads 2.49 -> 2.39 ms). */
 static void dvr8_march(fdvr *p, long k)
 {
     const vlr_fast *fa = p->ob->fast;
