@@ -343,6 +343,7 @@ static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
 vlenum vlr_render(const vls_scene *s, char why[VLI_WHY])
 {
     vlr_ctx c;
+    vl_pool_ready();   /* the view map's loop and the tiles' come soon */
     if (!vlr_ctx_init(&c, s)) {
         snprintf(why, VLI_WHY, "no memory for the render context");
         vlt_skip((s->has_camera && s->image) + vlr_texture_count(s));

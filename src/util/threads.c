@@ -6,14 +6,15 @@
  * computes, so results do not depend on the thread count.
  *
  * The workers besides the caller come from a pool: threads started when a
- * loop first asks for them and kept, each asleep until the next loop.  A
- * render runs two loops a frame (the view map, the tiles); an empty
- * two-thread loop cost 50 us when it started and joined its thread, and
- * costs 20 us from the pool (waking a waiting thread).  (Tried: threads
- * and callers spinning 100 us before they sleep, so that a loop soon
- * after another finds its helper awake: DVR 256^2 1.4% faster on two
- * threads, 512^2 no faster, as a frame's first loop comes long after the
- * last one and still waits 35 us for its helper; not worth the spinning.)
+ * loop first asks for them and kept.  A render runs two loops a frame
+ * (the view map, the tiles); an empty two-thread loop cost 50 us when it
+ * started and joined its thread, and costs 20 us from the pool when its
+ * helper sleeps (waking a waiting thread takes 35 us).  So a helper that
+ * finds no work looks for the next loop for SPIN_NS before it sleeps, and
+ * a caller waiting for its helpers' last items spins as long first; a
+ * render calls vl_pool_ready as it starts, as a frame's first loop comes
+ * long after the last one.  DVR 256^2 on two threads: 2.109 -> 2.077 ms
+ * (the view map's loop 96-100 us -> 60-75 us), 512^2 7.30 -> 7.26 ms.
  *
  * One loop uses the pool at a time.  A loop that finds it in use (a loop
  * inside a worker, or another application thread's loop) runs on its
@@ -34,6 +35,7 @@
 #include <signal.h>
 #include <stdatomic.h>
 #include <stdlib.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "util/util.h"
@@ -70,37 +72,97 @@ static void run(loop *l)
 }
 
 /* The pool.  `use` is held by the caller whose loop the pool runs; `lock`
- * guards the rest.  Thread i (1 .. size) waits on its own slot, so a loop
- * wakes only the threads it asks for: it raises their slots' go. */
+ * guards the rest (go and busy are written under it, and read without it
+ * while spinning).  Thread i (1 .. size) waits on its own slot, so a loop
+ * wakes only the threads it asks for: it raises their slots' go, and
+ * signals those asleep. */
 typedef struct slot {
     pthread_cond_t wake;
-    unsigned go, seen;            /* loops offered to the thread, loops it took */
+    atomic_uint go;               /* loops offered to the thread */
+    unsigned seen;                /* loops it took */
+    unsigned poked;               /* the pool's pokes it has seen */
+    int asleep;                   /* waiting on wake */
 } slot;
 
 static struct {
     pthread_mutex_t use, lock;
     pthread_cond_t idle;          /* busy fell to 0 */
-    int size, busy;
+    int size;
+    atomic_int busy;
+    unsigned pokes;               /* vl_pool_ready's calls */
     loop *l;
     slot s[VL_MAX_THREADS];
     pthread_once_t once;
 } pool = {PTHREAD_MUTEX_INITIALIZER, PTHREAD_MUTEX_INITIALIZER, PTHREAD_COND_INITIALIZER,
           .once = PTHREAD_ONCE_INIT};
 
+/* How long a thread that found no work keeps looking before it sleeps:
+ * waking a sleeping thread takes some 35 us, a tenth of a DVR 256^2
+ * frame's two loops. */
+#define SPIN_NS 100000
+
+static double mono_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
+}
+
+static inline void relax(void)
+{
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+}
+
+/* Wait up to SPIN_NS, without the lock, for *x to differ from v: 1 when
+ * it does. */
+static int spin_until_changed(const atomic_uint *x, unsigned v)
+{
+    double end = mono_ns() + SPIN_NS;
+    for (int i = 0;; i++) {
+        if (atomic_load_explicit(x, memory_order_acquire) != v)
+            return 1;
+        if ((i & 63) == 63 && mono_ns() > end)
+            return 0;
+        relax();
+    }
+}
+
 static void *pool_thread(void *arg)
 {
     slot *s = arg;
     pthread_mutex_lock(&pool.lock);
     for (;;) {
-        while (s->go == s->seen)
+        /* asleep until a loop or a poke; after a poke (and after each
+         * loop, below) awake for SPIN_NS, taking a loop that comes */
+        while (atomic_load(&s->go) == s->seen && s->poked == pool.pokes) {
+            s->asleep = 1;
             pthread_cond_wait(&s->wake, &pool.lock);
-        s->seen = s->go;
-        loop *l = pool.l;
-        pthread_mutex_unlock(&pool.lock);
-        run(l);
-        pthread_mutex_lock(&pool.lock);
-        if (--pool.busy == 0)
-            pthread_cond_signal(&pool.idle);
+            s->asleep = 0;
+        }
+        s->poked = pool.pokes;
+        if (atomic_load(&s->go) == s->seen) {
+            pthread_mutex_unlock(&pool.lock);
+            spin_until_changed(&s->go, s->seen);
+            pthread_mutex_lock(&pool.lock);
+            if (atomic_load(&s->go) == s->seen)
+                continue;
+        }
+        for (;;) {
+            s->seen = atomic_load(&s->go);
+            loop *l = pool.l;
+            pthread_mutex_unlock(&pool.lock);
+            run(l);
+            pthread_mutex_lock(&pool.lock);
+            if (atomic_fetch_sub(&pool.busy, 1) == 1)
+                pthread_cond_signal(&pool.idle);
+            pthread_mutex_unlock(&pool.lock);
+            int more = spin_until_changed(&s->go, s->seen);
+            pthread_mutex_lock(&pool.lock);
+            if (!more && atomic_load(&s->go) == s->seen)
+                break;
+        }
     }
     return NULL;
 }
@@ -111,7 +173,8 @@ static void pool_after_fork(void)
     pool.use = (pthread_mutex_t)PTHREAD_MUTEX_INITIALIZER;
     pool.lock = (pthread_mutex_t)PTHREAD_MUTEX_INITIALIZER;
     pool.idle = (pthread_cond_t)PTHREAD_COND_INITIALIZER;
-    pool.size = pool.busy = 0;
+    pool.size = 0;
+    atomic_store(&pool.busy, 0);
 }
 
 static void pool_register(void) { pthread_atfork(NULL, NULL, pool_after_fork); }
@@ -141,7 +204,10 @@ static void pool_grow(int n)
     pthread_once(&pool.once, pool_register);
     while (pool.size < n) {
         slot *s = &pool.s[pool.size + 1];
-        s->go = s->seen = 0;
+        atomic_store(&s->go, 0);
+        s->seen = 0;
+        s->poked = pool.pokes;
+        s->asleep = 0;
         if (pthread_cond_init(&s->wake, NULL) != 0)
             break;
         if (!spawn(pool_thread, s)) {
@@ -165,18 +231,41 @@ void vl_parallel_for(int n, int threads, void (*fn)(void *ctx, int item), void *
     pthread_mutex_lock(&pool.lock);
     pool_grow(threads - 1 < VL_MAX_THREADS - 1 ? threads - 1 : VL_MAX_THREADS - 1);
     pool.l = &l;
-    pool.busy = threads - 1 < pool.size ? threads - 1 : pool.size;
-    int helpers = pool.busy;
-    for (int i = 1; i <= helpers; i++)
-        pool.s[i].go++;
+    int helpers = threads - 1 < pool.size ? threads - 1 : pool.size, asleep[VL_MAX_THREADS];
+    atomic_store(&pool.busy, helpers);
+    for (int i = 1; i <= helpers; i++) {
+        asleep[i] = pool.s[i].asleep;
+        atomic_fetch_add_explicit(&pool.s[i].go, 1, memory_order_release);
+    }
     pthread_mutex_unlock(&pool.lock);
     for (int i = 1; i <= helpers; i++)   /* after the unlock: a woken thread need not wait for it */
-        pthread_cond_signal(&pool.s[i].wake);
+        if (asleep[i])
+            pthread_cond_signal(&pool.s[i].wake);
     run(&l);
+    /* the helpers' last items: spin a while before sleeping on idle */
+    double end = mono_ns() + SPIN_NS;
+    for (int i = 0; atomic_load(&pool.busy) > 0 && ((i & 63) != 63 || mono_ns() < end); i++)
+        relax();
     pthread_mutex_lock(&pool.lock);
-    while (pool.busy > 0)
+    while (atomic_load(&pool.busy) > 0)
         pthread_cond_wait(&pool.idle, &pool.lock);
     pthread_mutex_unlock(&pool.lock);
+    pthread_mutex_unlock(&pool.use);
+}
+
+void vl_pool_ready(void)
+{
+    if (vl_thread_count() < 2 || pthread_mutex_trylock(&pool.use) != 0)
+        return;
+    pthread_mutex_lock(&pool.lock);
+    pool.pokes++;
+    int n = pool.size, asleep[VL_MAX_THREADS];
+    for (int i = 1; i <= n; i++)
+        asleep[i] = pool.s[i].asleep;
+    pthread_mutex_unlock(&pool.lock);
+    for (int i = 1; i <= n; i++)
+        if (asleep[i])
+            pthread_cond_signal(&pool.s[i].wake);
     pthread_mutex_unlock(&pool.use);
 }
 

@@ -97,6 +97,9 @@ int vl_thread_count(void);
  * while another thread's loop runs, runs on its caller alone.  So an item
  * must never wait for another. */
 void vl_parallel_for(int n, int threads, void (*fn)(void *ctx, int item), void *ctx);
+/* Loops are coming: wake the pool's threads now (they stay awake a
+ * while), so that the first loop does not wait for them to wake. */
+void vl_pool_ready(void);
 /* Close descriptor fd soon, on a helper thread (threads.c), so that the
  * caller does not wait for what the close frees; at once when no helper
  * can run. */

@@ -2,7 +2,8 @@
  * test_threads.c - vl_parallel_for (util/threads.c) and its pool of kept
  * threads: every item runs once for any thread count, a loop's helper is
  * the same thread from loop to loop, loops follow one
- * another without a lost wake-up, a loop inside an item runs (on its
+ * another without a lost wake-up, with and without vl_pool_ready before
+ * them and whether the helper is awake or asleep, a loop inside an item runs (on its
  * caller) instead of waiting for the pool it is in, and a child of fork()
  * gets threads of its own.  vl_close_later closes every descriptor it is
  * given, more than it keeps waiting too, and in a child of fork().  Also
@@ -103,6 +104,31 @@ static void test_loops_back_to_back(void **state)
     (void)state;
     for (int k = 0; k < 2000; k++)
         assert_true(once_each(1 + k % 7, 2 + k % 3));
+}
+
+/* Loops after vl_pool_ready at once (the helper woken, spinning), long
+ * after it (asleep again: woken by the loop), back to back with pokes
+ * between them, and pokes with no loop after; and the helper still takes
+ * items of a slow loop after a poke. */
+static void test_pool_ready(void **state)
+{
+    (void)state;
+    for (int k = 0; k < 200; k++) {
+        vl_pool_ready();
+        if (k % 3)
+            vl_pool_ready();
+        if (k % 50 == 7)
+            nanosleep(&(struct timespec){0, 2000000}, NULL);   /* past the spin: asleep */
+        if (k % 5)
+            assert_true(once_each(1 + k % 11, 2 + k % 2));
+    }
+    vl_pool_ready();
+    nanosleep(&(struct timespec){0, 2000000}, NULL);
+    int me = thread_number(), who[SLOW], others = 0;
+    vl_parallel_for(SLOW, 2, who_item, who);
+    for (int i = 0; i < SLOW; i++)
+        others += who[i] != me;
+    assert_true(others > 0);
 }
 
 typedef struct nest {
@@ -207,6 +233,7 @@ int main(void)
         cmocka_unit_test(test_every_item_once),
         cmocka_unit_test(test_threads_are_kept),
         cmocka_unit_test(test_loops_back_to_back),
+        cmocka_unit_test(test_pool_ready),
         cmocka_unit_test(test_loop_inside_a_loop),
         cmocka_unit_test(test_fork_child_has_threads),
         cmocka_unit_test(test_close_later),
