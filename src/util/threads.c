@@ -97,8 +97,8 @@ static struct {
           .once = PTHREAD_ONCE_INIT};
 
 /* How long a thread that found no work keeps looking before it sleeps:
- * waking a sleeping thread takes some 35 us, a tenth of a DVR 256^2
- * frame's two loops. */
+ * waking a sleeping thread takes some 35 us, and a DVR 256^2 frame of
+ * 2 ms runs two loops, the second some 50 us after the first. */
 #define SPIN_NS 100000
 
 static double mono_ns(void)

@@ -1,9 +1,9 @@
 /*
  * test_threads.c - vl_parallel_for (util/threads.c) and its pool of kept
  * threads: every item runs once for any thread count, a loop's helper is
- * the same thread from loop to loop, loops follow one
- * another without a lost wake-up, with and without vl_pool_ready before
- * them and whether the helper is awake or asleep, a loop inside an item runs (on its
+ * the same thread from loop to loop, loops follow one another without a
+ * lost wake-up, with and without vl_pool_ready before them and whether
+ * the helper is awake or asleep, a loop inside an item runs (on its
  * caller) instead of waiting for the pool it is in, and a child of fork()
  * gets threads of its own.  vl_close_later closes every descriptor it is
  * given, more than it keeps waiting too, and in a child of fork().  Also
