@@ -24,7 +24,8 @@ endif()
 # -O3 where the build is optimised, for everything alike (the benchmarks'
 # plain loop too): the renderer's small fixed loops are then unrolled
 # (DVR 512^2 6% and MIP 8% faster than at -O2, the same bytes: no option
-# here lets floating point change)
+# here lets floating point change).  Tried, no faster: link-time
+# optimisation, and the whole library for x86-64-v3.
 add_compile_options($<$<CONFIG:RelWithDebInfo,Release>:-O3>)
 # no multiply and add fused into one rounding, whatever the target (gcc's
 # ISO C mode already says so; clang's default would fuse where -march

@@ -472,7 +472,10 @@ static uint32_t vmap_count(const vlr_vmap *vm, int u0, int u1, int v0, int v1)
     return top[u1 + 1] - top[u0] - bot[u1 + 1] + bot[u0];
 }
 
-/* The map's making, split among threads by slabs of units across m. */
+/* The map's making, split among threads by slabs of units across m.
+ * (Tried, no faster: by the map's rows, each thread projecting every
+ * unit and filling its rows, interleaved 2.5% slower at 256^2; one slab;
+ * two slabs a thread.) */
 typedef struct vmap_job {
     const vlp_fast *f;
     const vlr_vmap *vm;

@@ -454,6 +454,8 @@ DVR8 int vlr_dvr8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc, long
 
 /* ---- the walk to a ray's first cell that is not clear ---------------------- */
 
+/* (Tried: the four cells' bits made into one mask, one branch a step: no
+ * faster.) */
 __attribute__((target("avx2,fma"))) long vlr_walk_clear(const vlr_fast *fa, const fray *fr, long k)
 {
     const vlp_fast *f = fa->pf;

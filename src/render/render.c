@@ -221,7 +221,10 @@ static void pixel(const image_job *j, vlr_worker *w, int x, int y, int empty, un
 
 /* The tile in blocks of VLR_BLOCK x VLR_BLOCK pixels, each asked first
  * whether all its rays miss (orthographic views): most of an image is
- * often empty space around the objects. */
+ * often empty space around the objects.  (Blocks of 2: DVR 256^2 3%
+ * slower; of 8: no faster.  Asking each ray of a block that is not empty
+ * too, before its camera ray: no faster, its test costing what the 7% of
+ * rays it turns away save.) */
 #define VLR_BLOCK 4
 
 /* Whether every ray of the view through the image rectangle x0 .. x1 x
@@ -343,7 +346,9 @@ static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
 vlenum vlr_render(const vls_scene *s, char why[VLI_WHY])
 {
     vlr_ctx c;
-    vl_pool_ready();   /* the view map's loop and the tiles' come soon */
+    /* the view map's loop and the tiles' come soon (the scene's vlEnd is
+     * no earlier: its preparation before this is short) */
+    vl_pool_ready();
     if (!vlr_ctx_init(&c, s)) {
         snprintf(why, VLI_WHY, "no memory for the render context");
         vlt_skip((s->has_camera && s->image) + vlr_texture_count(s));
