@@ -10,6 +10,10 @@
 BUILD   ?= build
 OUT     ?= out
 JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
+# each test's limit in make check (the slowest takes 10 s): a test that
+# hangs, as a lost wake-up in the thread pool would, fails instead of
+# holding CI to its own limit
+TEST_TIMEOUT ?= 300
 WERROR  ?= ON
 
 DEBS_BUILD = cmake make gcc g++ pkg-config libstb-dev libcmocka-dev \
@@ -51,7 +55,7 @@ build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
 check: deps-check build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && ctest --output-on-failure --timeout $(TEST_TIMEOUT) -j $(JOBS)
 	$(MAKE) --no-print-directory check-asan check-tsan check-fuzz
 
 # ---- reliability (fuzz/, tests/fault, tests/slow) ---------------------------
@@ -100,19 +104,19 @@ $(FUZZ_BUILD)/CMakeCache.txt: | deps-fuzz
 # has unloaded, which no suppression can name.
 check-asan: deps-check $(ASAN_BUILD)/CMakeCache.txt
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
-	cd $(ASAN_BUILD) && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -LE '^(install|mpi)$$'
-	cd $(ASAN_BUILD) && $(SAN_ENV) ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j $(JOBS) -L '^mpi$$'
+	cd $(ASAN_BUILD) && $(SAN_ENV) ctest --output-on-failure --timeout $(TEST_TIMEOUT) -j $(JOBS) -LE '^(install|mpi)$$'
+	cd $(ASAN_BUILD) && $(SAN_ENV) ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure --timeout $(TEST_TIMEOUT) -j $(JOBS) -L '^mpi$$'
 
 check-tsan: deps $(TSAN_BUILD)/CMakeCache.txt
 	cmake --build $(TSAN_BUILD) -j $(JOBS) --target $(TSAN_TESTS)
-	cd $(TSAN_BUILD) && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -j $(JOBS) -L render
-	cd $(TSAN_BUILD) && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -R '^test_threads$$'
+	cd $(TSAN_BUILD) && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure --timeout $(TEST_TIMEOUT) -j $(JOBS) -L render
+	cd $(TSAN_BUILD) && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure --timeout $(TEST_TIMEOUT) -R '^test_threads$$'
 
 fuzz-build: deps-fuzz $(FUZZ_BUILD)/CMakeCache.txt
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)
 
 check-fuzz: fuzz-build
-	cd $(FUZZ_BUILD) && FUZZ_SECONDS=$(FUZZ_CHECK_SECONDS) ctest --output-on-failure -L fuzz -j $(JOBS)
+	cd $(FUZZ_BUILD) && FUZZ_SECONDS=$(FUZZ_CHECK_SECONDS) ctest --output-on-failure --timeout $(TEST_TIMEOUT) -L fuzz -j $(JOBS)
 
 fuzz: fuzz-build
 	cd $(FUZZ_BUILD) && FUZZ_SECONDS=$(FUZZ_SECONDS) ctest -V -L fuzz -j $(JOBS) \
