@@ -88,7 +88,7 @@ static struct {
     pthread_mutex_t use, lock;
     pthread_cond_t idle;          /* busy fell to 0 */
     int size;
-    atomic_int busy;
+    atomic_uint busy;             /* helpers still in the loop */
     unsigned pokes;               /* vl_pool_ready's calls */
     loop *l;
     slot s[VL_MAX_THREADS];
@@ -115,18 +115,28 @@ static inline void relax(void)
 #endif
 }
 
-/* Wait up to SPIN_NS, without the lock, for *x to differ from v: 1 when
- * it does. */
-static int spin_until_changed(const atomic_uint *x, unsigned v)
+/* Wait up to SPIN_NS, without the lock, for *x to be v (is 1) or to
+ * differ from it (is 0): 1 when it comes to pass. */
+static int spin_until(const atomic_uint *x, unsigned v, int is)
 {
     double end = mono_ns() + SPIN_NS;
     for (int i = 0;; i++) {
-        if (atomic_load_explicit(x, memory_order_acquire) != v)
+        if ((atomic_load_explicit(x, memory_order_acquire) == v) == is)
             return 1;
         if ((i & 63) == 63 && mono_ns() > end)
             return 0;
         relax();
     }
+}
+
+/* Signal the threads 1 .. n whose asleep[i] is set (asleep when a loop or
+ * a poke was posted, under the lock; signalled after it, so that a woken
+ * thread need not wait for it). */
+static void wake_asleep(int n, const int asleep[])
+{
+    for (int i = 1; i <= n; i++)
+        if (asleep[i])
+            pthread_cond_signal(&pool.s[i].wake);
 }
 
 static void *pool_thread(void *arg)
@@ -142,14 +152,14 @@ static void *pool_thread(void *arg)
             s->asleep = 0;
         }
         s->poked = pool.pokes;
-        if (atomic_load(&s->go) == s->seen) {
-            pthread_mutex_unlock(&pool.lock);
-            spin_until_changed(&s->go, s->seen);
-            pthread_mutex_lock(&pool.lock);
-            if (atomic_load(&s->go) == s->seen)
-                continue;
-        }
-        for (;;) {
+        for (;;) {   /* the loops that come while the thread looks */
+            if (atomic_load(&s->go) == s->seen) {
+                pthread_mutex_unlock(&pool.lock);
+                spin_until(&s->go, s->seen, 0);
+                pthread_mutex_lock(&pool.lock);
+                if (atomic_load(&s->go) == s->seen)
+                    break;
+            }
             s->seen = atomic_load(&s->go);
             loop *l = pool.l;
             pthread_mutex_unlock(&pool.lock);
@@ -157,11 +167,6 @@ static void *pool_thread(void *arg)
             pthread_mutex_lock(&pool.lock);
             if (atomic_fetch_sub(&pool.busy, 1) == 1)
                 pthread_cond_signal(&pool.idle);
-            pthread_mutex_unlock(&pool.lock);
-            int more = spin_until_changed(&s->go, s->seen);
-            pthread_mutex_lock(&pool.lock);
-            if (!more && atomic_load(&s->go) == s->seen)
-                break;
         }
     }
     return NULL;
@@ -232,20 +237,15 @@ void vl_parallel_for(int n, int threads, void (*fn)(void *ctx, int item), void *
     pool_grow(threads - 1 < VL_MAX_THREADS - 1 ? threads - 1 : VL_MAX_THREADS - 1);
     pool.l = &l;
     int helpers = threads - 1 < pool.size ? threads - 1 : pool.size, asleep[VL_MAX_THREADS];
-    atomic_store(&pool.busy, helpers);
+    atomic_store(&pool.busy, (unsigned)helpers);
     for (int i = 1; i <= helpers; i++) {
         asleep[i] = pool.s[i].asleep;
         atomic_fetch_add_explicit(&pool.s[i].go, 1, memory_order_release);
     }
     pthread_mutex_unlock(&pool.lock);
-    for (int i = 1; i <= helpers; i++)   /* after the unlock: a woken thread need not wait for it */
-        if (asleep[i])
-            pthread_cond_signal(&pool.s[i].wake);
+    wake_asleep(helpers, asleep);
     run(&l);
-    /* the helpers' last items: spin a while before sleeping on idle */
-    double end = mono_ns() + SPIN_NS;
-    for (int i = 0; atomic_load(&pool.busy) > 0 && ((i & 63) != 63 || mono_ns() < end); i++)
-        relax();
+    spin_until(&pool.busy, 0, 1);   /* the helpers' last items: a while before sleeping on idle */
     pthread_mutex_lock(&pool.lock);
     while (atomic_load(&pool.busy) > 0)
         pthread_cond_wait(&pool.idle, &pool.lock);
@@ -263,9 +263,7 @@ void vl_pool_ready(void)
     for (int i = 1; i <= n; i++)
         asleep[i] = pool.s[i].asleep;
     pthread_mutex_unlock(&pool.lock);
-    for (int i = 1; i <= n; i++)
-        if (asleep[i])
-            pthread_cond_signal(&pool.s[i].wake);
+    wake_asleep(n, asleep);
     pthread_mutex_unlock(&pool.use);
 }
 
