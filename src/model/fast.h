@@ -112,4 +112,10 @@ void vlp_fast_free(vlp_fast *f);
 /* Value of node k at dataset value v. */
 double vlp_fast_node(const vlp_fast *f, int k, double v);
 
+/* Whether cell c (its index, x fastest) of f's clear bits is clear. */
+static inline int vlp_cell_clear(const vlp_fast *f, size_t c)
+{
+    return f->clear[c >> 3] >> (c & 7) & 1;
+}
+
 #endif

@@ -1305,14 +1305,6 @@ static void dvr8_ray(fdvr *p)
     }
 }
 
-/* Whether the sample placed at fs lies in a cell whose voxels' values
- * are all in a transparent gap (model/fast.c's bits): then it is not
- * visible. */
-static inline int cell_clear(const vlp_fast *f, const fsample *fs)
-{
-    return f->clear[fs->cell >> 3] >> (fs->cell & 7) & 1;
-}
-
 /* Samples s .. s + valid - 1 of the ray by vlr_dvr8, the colours of those
  * whose cell lies at the volume's edge from colour_lean; 1 when the ray
  * is then opaque. */
@@ -1374,7 +1366,6 @@ static void dvr8_march(fdvr *p, long k)
     }
 }
 
-
 /* Sample k of the ray for voxels of type T, evaluated exactly and
  * composited; 1 when the ray is then opaque.  The march: block by block,
  * sample by sample through each block that is not transparent, skipping
@@ -1407,7 +1398,7 @@ static void dvr8_march(fdvr *p, long k)
         const vlp_fast *f = fa->pf;                                                     \
         fsample fs;                                                                     \
         place(fa, p->fr, k, nn, &fs);                                                   \
-        return !(f->clear && cell_clear(f, &fs)) && name##_one(p, d, k, &fs);           \
+        return !(f->clear && vlp_cell_clear(f, fs.cell)) && name##_one(p, d, k, &fs);   \
     }                                                                                   \
     static void name(fdvr *p, const T *d, long k)                                       \
     {                                                                                   \

@@ -482,7 +482,7 @@ __attribute__((target("avx2,fma"))) long vlr_walk_clear(const vlr_fast *fa, cons
         int cl[4];
         _mm_storeu_si128((__m128i *)(void *)cl, cell);
         for (int j = 0; j < 4; j++)
-            if (!(f->clear[cl[j] >> 3] >> (cl[j] & 7) & 1))
+            if (!vlp_cell_clear(f, (size_t)cl[j]))
                 return k + j < fr->n ? k + j : fr->n;
     }
     return fr->n;
