@@ -627,14 +627,16 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
      * points of a far zoomed-out view would agree in most of their
      * digits) */
     const double ext[3][2] = {{0, 0}, {c->cam.w, 0}, {0, c->cam.h}};
-    double uv[3][2], step[2][2], mag = 0;   /* the largest voxel coordinate taken */
+    double uv[3][2], step[2][2], mag = 0;   /* the largest voxel coordinate taken: */
+    for (int a = 0; a < 3; a++)             /* the volume's, the corners' */
+        mag = fmax(mag, f->dim[a] + 2.0);
     for (int k = 0; k < 3; k++) {
         double p[3], x[3];
         vlr_camera_window(&c->cam, ext[k][0], ext[k][1], p);
         to_voxels(fa, p, x);
         line_uv(vm, x, uv[k]);
         for (int a = 0; a < 3; a++)
-            mag = fmax(mag, fmax(fabs(x[a]), f->dim[a] + 2.0));
+            mag = fmax(mag, fabs(x[a]));
     }
     for (int i = 0; i < 2; i++) {
         step[0][i] = (uv[1][i] - uv[0][i]) / c->cam.w;
