@@ -273,11 +273,13 @@ void vl_pool_ready(void)
 
 static struct {
     pthread_mutex_t lock;
-    pthread_cond_t wake;
+    pthread_cond_t wake, idle;    /* a descriptor to close; none left */
     int fd[CLOSER_MAX], n;
+    int closing;                  /* one taken off the list, not yet closed */
     int started;                  /* the thread runs in this process */
     pthread_once_t once;
-} closer = {PTHREAD_MUTEX_INITIALIZER, PTHREAD_COND_INITIALIZER, .once = PTHREAD_ONCE_INIT};
+} closer = {PTHREAD_MUTEX_INITIALIZER, PTHREAD_COND_INITIALIZER, PTHREAD_COND_INITIALIZER,
+            .once = PTHREAD_ONCE_INIT};
 
 static void *closer_thread(void *arg)
 {
@@ -287,9 +289,13 @@ static void *closer_thread(void *arg)
         while (!closer.n)
             pthread_cond_wait(&closer.wake, &closer.lock);
         int fd = closer.fd[--closer.n];
+        closer.closing = 1;
         pthread_mutex_unlock(&closer.lock);
         close(fd);
         pthread_mutex_lock(&closer.lock);
+        closer.closing = 0;
+        if (!closer.n)
+            pthread_cond_broadcast(&closer.idle);
     }
     return NULL;
 }
@@ -303,9 +309,9 @@ static void closer_child_fork(void)
 {
     for (int i = 0; i < closer.n; i++)
         close(closer.fd[i]);
-    closer.n = closer.started = 0;
+    closer.n = closer.closing = closer.started = 0;
     closer.lock = (pthread_mutex_t)PTHREAD_MUTEX_INITIALIZER;
-    closer.wake = (pthread_cond_t)PTHREAD_COND_INITIALIZER;
+    closer.wake = closer.idle = (pthread_cond_t)PTHREAD_COND_INITIALIZER;
 }
 
 static void closer_register(void)
@@ -327,4 +333,12 @@ void vl_close_later(int fd)
     }
     pthread_mutex_unlock(&closer.lock);
     close(fd);
+}
+
+void vl_close_wait(void)
+{
+    pthread_mutex_lock(&closer.lock);
+    while (closer.n || closer.closing)
+        pthread_cond_wait(&closer.idle, &closer.lock);
+    pthread_mutex_unlock(&closer.lock);
 }

@@ -104,6 +104,10 @@ void vl_pool_ready(void);
  * caller does not wait for what the close frees; at once when no helper
  * can run. */
 void vl_close_later(int fd);
+/* Return once every descriptor handed to vl_close_later is closed: for a
+ * caller that counts descriptors (the tests), as the closes may lag far
+ * behind where freeing a file is slow. */
+void vl_close_wait(void);
 
 static inline double vl_clamp(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
 

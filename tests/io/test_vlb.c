@@ -14,7 +14,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "fault/fault.h"
@@ -494,12 +493,14 @@ static int open_fds(void)
  * (three times over), a FIFO (not waited for: nothing reads it) and a
  * symbolic link (the link itself, what it names left as it was).  What
  * each replaced is held open only until a helper thread closes it
- * (io/atomic.c): within seconds the process has as many descriptors open
+ * (io/atomic.c): once it has closed all it was given, here and in the
+ * tests before (vl_close_wait), the process has as many descriptors open
  * as before. */
 static void test_replace(void **state)
 {
     (void)state;
     vli_vlb h = {{2, 2, 1}, 1, VL_UINT8, VL_BIG, {1, 1, 1}, 0, 0, 0, 1, 0, 0};
+    vl_close_wait();
     int before = open_fds();
     const char *path = vlt_path("again.vlb");
     for (int i = 0; i < 3; i++) {
@@ -530,13 +531,10 @@ static void test_replace(void **state)
     assert_true(len == 4 && memcmp(kept, "kept", 4) == 0);
     free(kept);
     flt_no_temporaries(vlt_dir());
-    int now = open_fds();
-    for (int t = 0; t < 2000 && now != before; t++) {
-        struct timespec pause = {0, 5000000};
-        nanosleep(&pause, NULL);
-        now = open_fds();
-    }
-    assert_int_equal(now, before);
+    alarm(20);
+    vl_close_wait();
+    alarm(0);
+    assert_int_equal(open_fds(), before);
 }
 
 static void test_failed_writes(void **state)

@@ -180,7 +180,8 @@ static void test_fork_child_has_threads(void **state)
 }
 
 /* Hand n descriptors of /dev/null to vl_close_later; 1 when all of them
- * are closed within ten seconds. */
+ * are closed once vl_close_wait returns (within twenty seconds, or the
+ * alarm ends the test). */
 static int closes_all(int n)
 {
     int fd[200];
@@ -189,16 +190,13 @@ static int closes_all(int n)
             return 0;
     for (int i = 0; i < n; i++)
         vl_close_later(fd[i]);
-    for (int t = 0; t < 10000; t++) {
-        int open_ = 0;   /* nothing else opens descriptors meanwhile: the numbers stay theirs */
-        for (int i = 0; i < n; i++)
-            open_ += fcntl(fd[i], F_GETFD) != -1 || errno != EBADF;
-        if (!open_)
-            return 1;
-        struct timespec ms = {0, 1000000};
-        nanosleep(&ms, NULL);
-    }
-    return 0;
+    alarm(20);
+    vl_close_wait();
+    alarm(0);
+    int open_ = 0;   /* nothing else opens descriptors meanwhile: the numbers stay theirs */
+    for (int i = 0; i < n; i++)
+        open_ += fcntl(fd[i], F_GETFD) != -1 || errno != EBADF;
+    return !open_;
 }
 
 static void test_close_later(void **state)
@@ -217,10 +215,8 @@ static void test_fork_child_closes(void **state)
     assert_true(closes_all(3));   /* the closer runs in the parent */
     pid_t pid = fork();
     assert_true(pid >= 0);
-    if (pid == 0) {
-        alarm(20);
-        _exit(closes_all(3) ? 0 : 1);
-    }
+    if (pid == 0)
+        _exit(closes_all(3) ? 0 : 1);   /* its own closer: waiting on the parent's would hang */
     int status = 0;
     assert_int_equal(waitpid(pid, &status, 0), pid);
     assert_true(WIFEXITED(status));
