@@ -51,6 +51,8 @@ int vlr_simd_ok(void)
 typedef struct place8 {
     __m256i i[3], off;
     __m256 t[3];
+    __m256i row[4];               /* uint8: trilinear8's rows, (y, z) = (0, 0), (1, 0),
+                                     (0, 1), (1, 1), from x - 1 where x > 0 */
 } place8;
 
 __attribute__((target("avx2,fma"))) static void place8_at(const vlr_scan *sc, const __m256 p[3],
@@ -67,31 +69,43 @@ __attribute__((target("avx2,fma"))) static void place8_at(const vlr_scan *sc, co
 }
 
 /* The values (as stored, trilinear) at the eight points placed at pl. */
-__attribute__((target("avx2,fma"))) static __m256 trilinear8(const vlr_scan *sc, const place8 *pl)
+__attribute__((target("avx2,fma"))) static inline __attribute__((always_inline)) __m256
+trilinear8(const vlr_scan *sc, place8 *pl, int back)
 {
     __m256i off = pl->off;
     const __m256 *t = pl->t;
     __m256i dy = _mm256_set1_epi32(sc->dn[1]), dz = _mm256_set1_epi32(sc->dn[2]);
-    __m256i o10 = _mm256_add_epi32(off, dy), o01 = _mm256_add_epi32(off, dz);
-    __m256i o11 = _mm256_add_epi32(o10, dz);
     __m256 c000, c100, c010, c110, c001, c101, c011, c111;
     if (sc->u8) {
+        /* back: each row read from the voxel before the cell's where
+         * there is one (x > 0), as gradient8 reads its rows: it takes
+         * these four (the volume's 1-voxel shift is a lane's 8-bit one) */
         const int *b = (const int *)(const void *)sc->u8;
-        __m256i m = _mm256_set1_epi32(0xff);
-        __m128i sh = _mm_cvtsi32_si128(8 * sc->dn[0]);
-        __m256i g00 = _mm256_i32gather_epi32(b, off, 1), g10 = _mm256_i32gather_epi32(b, o10, 1);
-        __m256i g01 = _mm256_i32gather_epi32(b, o01, 1), g11 = _mm256_i32gather_epi32(b, o11, 1);
-        c000 = _mm256_cvtepi32_ps(_mm256_and_si256(g00, m));
-        c100 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srl_epi32(g00, sh), m));
-        c010 = _mm256_cvtepi32_ps(_mm256_and_si256(g10, m));
-        c110 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srl_epi32(g10, sh), m));
-        c001 = _mm256_cvtepi32_ps(_mm256_and_si256(g01, m));
-        c101 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srl_epi32(g01, sh), m));
-        c011 = _mm256_cvtepi32_ps(_mm256_and_si256(g11, m));
-        c111 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srl_epi32(g11, sh), m));
+        __m256i m = _mm256_set1_epi32(0xff), s0 = _mm256_setzero_si256();
+        __m256i s1 = _mm256_set1_epi32(8 * sc->dn[0]), *g = pl->row;
+        if (back) {
+            __m256i x = _mm256_cmpgt_epi32(pl->i[0], _mm256_setzero_si256());
+            off = _mm256_add_epi32(off, x);
+            s0 = _mm256_and_si256(x, _mm256_set1_epi32(8));
+            s1 = _mm256_add_epi32(s1, s0);
+        }
+        g[0] = _mm256_i32gather_epi32(b, off, 1);
+        g[1] = _mm256_i32gather_epi32(b, _mm256_add_epi32(off, dy), 1);
+        g[2] = _mm256_i32gather_epi32(b, _mm256_add_epi32(off, dz), 1);
+        g[3] = _mm256_i32gather_epi32(b, _mm256_add_epi32(_mm256_add_epi32(off, dy), dz), 1);
+        c000 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srlv_epi32(g[0], s0), m));
+        c100 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srlv_epi32(g[0], s1), m));
+        c010 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srlv_epi32(g[1], s0), m));
+        c110 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srlv_epi32(g[1], s1), m));
+        c001 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srlv_epi32(g[2], s0), m));
+        c101 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srlv_epi32(g[2], s1), m));
+        c011 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srlv_epi32(g[3], s0), m));
+        c111 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srlv_epi32(g[3], s1), m));
     } else {
         const float *b = sc->f32;
         __m256i dx = _mm256_set1_epi32(sc->dn[0]);
+        __m256i o10 = _mm256_add_epi32(off, dy), o01 = _mm256_add_epi32(off, dz);
+        __m256i o11 = _mm256_add_epi32(o10, dz);
         c000 = _mm256_i32gather_ps(b, off, 4);
         c100 = _mm256_i32gather_ps(b, _mm256_add_epi32(off, dx), 4);
         c010 = _mm256_i32gather_ps(b, o10, 4);
@@ -120,21 +134,30 @@ __attribute__((target("avx2,fma"))) static __m256 up(__m256 x, int s, float fill
                             _mm256_castsi256_ps(_mm256_cmpgt_epi32(n, lane)));
 }
 
-/* The values of samples k .. k + 7, placed at pl. */
-__attribute__((target("avx2,fma"))) static __m256 values_at(const vlr_scan *sc, long k, place8 *pl)
+/* The values of samples k .. k + 7, placed at pl (back: trilinear8's). */
+__attribute__((target("avx2,fma"))) static inline __attribute__((always_inline)) __m256
+values_placed(const vlr_scan *sc, long k, place8 *pl, int back)
 {
     __m256 kv = _mm256_add_ps(_mm256_set1_ps((float)k), _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7));
     __m256 p[3];
     for (int a = 0; a < 3; a++)
         p[a] = _mm256_fmadd_ps(kv, _mm256_set1_ps(sc->xd[a]), _mm256_set1_ps(sc->xs[a]));
     place8_at(sc, p, pl);
-    return _mm256_fmadd_ps(trilinear8(sc, pl), _mm256_set1_ps(sc->vb), _mm256_set1_ps(sc->va));
+    return _mm256_fmadd_ps(trilinear8(sc, pl, back), _mm256_set1_ps(sc->vb), _mm256_set1_ps(sc->va));
+}
+
+/* The DVR's, its rows kept for the gradient; out of line (inlined into
+ * vlr_dvr8, DVR 256^2 took 0.5% longer). */
+__attribute__((target("avx2,fma"), noinline)) static __m256 values_at(const vlr_scan *sc, long k,
+                                                                    place8 *pl)
+{
+    return values_placed(sc, k, pl, 1);
 }
 
 __attribute__((target("avx2,fma"))) static __m256 values(const vlr_scan *sc, long k)
 {
     place8 pl;
-    return values_at(sc, k, &pl);
+    return values_placed(sc, k, &pl, 0);
 }
 
 /* Lanes 0 .. valid - 1 set: those of a ray's samples (the rest lie past
@@ -315,15 +338,19 @@ DVR8 static inline __m256 blend_ps(__m256 a, __m256 d, __m256 b, __m256 c, const
 
 /* The gradient of eight inner samples placed at pl (first voxels off):
  * the rows and differences of grad_row and grad_diff, eight lanes wide,
- * in float. */
+ * in float.  The cell's own rows are pl's (values_at's): a lane whose off
+ * is not its own (shade8's lanes of weight 0) mixes the two, finite and
+ * left out. */
 DVR8 static void gradient8(const vlr_scan *sc, const place8 *pl, __m256i off, __m256 grad[3])
 {
     const int *b = (const int *)(const void *)(sc->u8 - 1);
     __m256i g[12];
 #pragma GCC unroll 12
     for (int r = 0; r < 12; r++)
-        g[r] = _mm256_i32gather_epi32(
-            b, _mm256_add_epi32(off, _mm256_set1_epi32(grad_row[r][0] * sc->st[1] + grad_row[r][1] * sc->st[2])), 1);
+        if (r != 1 && r != 2 && r != 5 && r != 6)   /* the cell's own four: trilinear8's */
+            g[r] = _mm256_i32gather_epi32(
+                b, _mm256_add_epi32(off, _mm256_set1_epi32(grad_row[r][0] * sc->st[1] + grad_row[r][1] * sc->st[2])), 1);
+    g[1] = pl->row[0], g[2] = pl->row[1], g[5] = pl->row[2], g[6] = pl->row[3];
     __m256 t[3], u[3];
     for (int a = 0; a < 3; a++) {
         t[a] = pl->t[a];
