@@ -1441,18 +1441,16 @@ DVR_MARCH(dvr_f32, float, recon_f32, 0)
 DVR_MARCH(dvr_f32_nn, float, recon_f32, 1)
 #undef DVR_MARCH
 
-void vlr_fast_dvr(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t0, double t1,
-                  int shadow, float rgb[3], float *a)
+/* vlr_fast_dvr from ray r's line fr through the object (t0: its entry),
+ * sample k on. */
+static void dvr_march(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, const fray *fr,
+                      long k, double t0, int shadow, float rgb[3], float *a)
 {
     const vlp_fast *f = ob->fast->pf;
-    fray fr;
-    long k;
-    if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(ob, r, &fr, &k))
-        return;
     /* the members not set here are written before they are read: zeroing
      * the state (a 168-byte string store) took a tenth of this function */
     fdvr p;
-    p.c = c, p.ob = ob, p.r = r, p.fr = &fr, p.t0 = t0, p.shadow = shadow, p.rgb = rgb;
+    p.c = c, p.ob = ob, p.r = r, p.fr = fr, p.t0 = t0, p.shadow = shadow, p.rgb = rgb;
     p.acc = *a;
     p.sh = NULL;
     p.s8 = NULL;
@@ -1465,6 +1463,15 @@ void vlr_fast_dvr(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double 
         (f->nn ? dvr_f32_nn : dvr_f32)(&p, f->f32, k);
     flush(&p);
     *a = p.acc;
+}
+
+void vlr_fast_dvr(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t0, double t1,
+                  int shadow, float rgb[3], float *a)
+{
+    fray fr;
+    long k;
+    if (fray_init(&fr, ob, r, t0, t1) && fray_narrow(ob, r, &fr, &k))
+        dvr_march(c, ob, r, &fr, k, t0, shadow, rgb, a);
 }
 
 /* ---- MIP ---------------------------------------------------------------------- */
@@ -1635,25 +1642,23 @@ MIP_SCAN(mip_f32, float, recon_f32, 0)
 MIP_SCAN(mip_f32_nn, float, recon_f32, 1)
 #undef MIP_SCAN
 
-int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t0, double t1,
-                 double *pick, double *best, double *tbest, float col[3])
+/* vlr_fast_mip from ray r's line fr through the object (t0: its entry),
+ * sample k on. */
+static int mip_march(const vlr_ctx *c, const vlr_obj *ob, const fray *fr, long k, double t0,
+                     double *pick, double *best, double *tbest, float col[3])
 {
     const vlr_fast *fa = ob->fast;
     const vlp_fast *f = fa->pf;
-    fray fr;
     fmip m = {0, 0, fa->vstart, -1, -INFINITY};
     double fv[VLS_NFIELDS];
-    long k;
-    if (!fray_init(&fr, ob, r, t0, t1) || !fray_narrow(ob, r, &fr, &k))
-        return 0;
     /* the seed's depth in steps from t0 (sample i at i + 1/2; NaN: none) */
     double ts = (*pick - t0) / ob->step;
     if (fa->mip8)   /* trilinear data (the scan's) */
-        mip8_march(fa, &fr, k, ts, &m);
+        mip8_march(fa, fr, k, ts, &m);
     else if (f->u8)
-        (f->nn ? mip_u8_nn : mip_u8)(fa, &fr, f->u8, k, ts, &m);
+        (f->nn ? mip_u8_nn : mip_u8)(fa, fr, f->u8, k, ts, &m);
     else
-        (f->nn ? mip_f32_nn : mip_f32)(fa, &fr, f->f32, k, ts, &m);
+        (f->nn ? mip_f32_nn : mip_f32)(fa, fr, f->f32, k, ts, &m);
     if (m.ktop < 0)
         return 0;
     for (int i = 1; i <= 4; i++)   /* fields of one node (R, G and B, often) one call */
@@ -1664,4 +1669,66 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
     *tbest = t0 + ((double)m.ktop + 0.5) * ob->step;
     *pick = *tbest;
     return 1;
+}
+
+int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t0, double t1,
+                 double *pick, double *best, double *tbest, float col[3])
+{
+    fray fr;
+    long k;
+    return fray_init(&fr, ob, r, t0, t1) && fray_narrow(ob, r, &fr, &k) &&
+           mip_march(c, ob, &fr, k, t0, pick, best, tbest, col);
+}
+
+/* ---- primary rays of a lone object ------------------------------------------ */
+
+/* A ray's way through the object, made before its samples are taken:
+ * `live` when it has samples, from k on its line fr, entering at t0. */
+typedef struct sray {
+    int live;
+    double t0;
+    fray fr;
+    long k;
+} sray;
+
+static void solo_way(const vlr_obj *ob, const vlr_ray *r, sray *s)
+{
+    double t1;
+    s->live = vlr_clip_obj(ob, r, &s->t0, &t1, NULL, NULL) && fray_init(&s->fr, ob, r, s->t0, t1) &&
+              fray_narrow(ob, r, &s->fr, &s->k);
+}
+
+/* Each ray's way is a chain of dependent operations (clip, line, view
+ * map) some hundred cycles long, which its samples wait for: made one
+ * ray ahead, it runs while the ray before is marched (DVR 256^2 2%
+ * faster, one thread or two, than at the ray's own turn; two rays ahead
+ * no faster).  The float DVR's walk to the first cell that is not clear
+ * stays in the march: made ahead too, DVR 256^2 took 3% longer (its
+ * mispredicted branches, before the march in program order, threw away
+ * the march's work begun). */
+void vlr_fast_solo(vlr_worker *w, const vlr_ray *r, int n, float rgb[][3], float *a)
+{
+    const vlr_ctx *c = w->c;
+    const vlr_obj *ob = c->solo;
+    sray s[2];
+    double best, tbest;
+    float col[3];
+    if (n > 0)
+        solo_way(ob, &r[0], &s[0]);
+    for (int i = 0; i < n; i++) {
+        const sray *q = &s[i & 1];
+        if (i + 1 < n)
+            solo_way(ob, &r[i + 1], &s[(i + 1) & 1]);
+        rgb[i][0] = rgb[i][1] = rgb[i][2] = a[i] = 0;
+        if (!q->live)
+            continue;
+        if (ob->type == VL_DVR) {
+            dvr_march(c, ob, &r[i], &q->fr, q->k, q->t0, 0, rgb[i], &a[i]);
+        } else if (mip_march(c, ob, &q->fr, q->k, q->t0, &w->pick[ob->index], &best, &tbest, col)) {
+            float alpha = (float)vlr_opacity(best);   /* over a ray with nothing yet */
+            for (int k = 0; k < 3; k++)
+                rgb[i][k] += alpha * col[k];
+            a[i] += alpha;
+        }
+    }
 }

@@ -65,8 +65,8 @@ static void setup_object(vlr_ctx *c, vlr_obj *ob, const vls_object *o, int index
 }
 
 /* The one object a primary ray can see, when it takes the fast path (as
- * DVR or MIP: the only objects that have one) for vlr_trace's shortcut,
- * else NULL. */
+ * DVR or MIP: the only objects that have one) for vlr_trace_primary's
+ * shortcut, else NULL. */
 static const vlr_obj *solo_object(const vlr_ctx *c)
 {
     const vlr_obj *only = NULL;
@@ -188,37 +188,6 @@ static unsigned char *at(const image_job *j, int x, int y)
     return j->px + j->bpp * ((size_t)y * (size_t)j->c->cam.w + (size_t)x);
 }
 
-/* Pixel (x, y) into out: the mean of its ss x ss rays.  `empty`: every
- * one is known to meet nothing, so each is a miss (no colour, no
- * coverage) without being traced; the sums are the same (render_image
- * makes j->miss so, once). */
-static void pixel(const image_job *j, vlr_worker *w, int x, int y, int empty, unsigned char *out)
-{
-    const vlr_ctx *c = j->c;
-    int ss = j->ss;
-    double acc[3] = {0, 0, 0}, cover = 0;
-    for (int sy = 0; sy < ss; sy++)
-        for (int sx = 0; sx < ss; sx++) {
-            float rgb[3] = {0, 0, 0}, a = 0;
-            if (!empty) {
-                vlr_ray r;
-                /* (s + 0.5) / ss is 0.5 for ss = 1 (no division on the common path) */
-                double ox = ss == 1 ? 0.5 : (sx + 0.5) / ss, oy = ss == 1 ? 0.5 : (sy + 0.5) / ss;
-                vlr_camera_ray(&c->cam, x + ox, y + oy, &r);
-                vlr_trace(w, &r, 0, -1, rgb, &a);
-            }
-            for (int k = 0; k < 3; k++)
-                acc[k] += rgb[k] + (j->alpha ? 0 : (1 - a) * c->bg[k]);
-            cover += a;
-        }
-    if (ss > 1) {   /* the mean of the rays (a division the common ss = 1 can skip) */
-        for (int k = 0; k < 3; k++)
-            acc[k] /= ss * ss;
-        cover /= ss * ss;
-    }
-    encode(j, out, acc[0], acc[1], acc[2], cover);
-}
-
 /* The tile in blocks of VLR_BLOCK x VLR_BLOCK pixels, each asked first
  * whether all its rays miss (orthographic views): most of an image is
  * often empty space around the objects.  (Blocks of 2: DVR 256^2 3%
@@ -226,6 +195,87 @@ static void pixel(const image_job *j, vlr_worker *w, int x, int y, int empty, un
  * too, before its camera ray: no faster, its test costing what the 7% of
  * rays it turns away save.) */
 #define VLR_BLOCK 4
+
+/* A pixel's sums over its rays so far: colour over the background, and
+ * coverage. */
+typedef struct psum {
+    double acc[3], cover;
+} psum;
+
+static void add_ray(const image_job *j, psum *p, const float rgb[3], float a)
+{
+    for (int k = 0; k < 3; k++)
+        p->acc[k] += rgb[k] + (j->alpha ? 0 : (1 - a) * j->c->bg[k]);
+    p->cover += a;
+}
+
+/* The pixel of sums p, all its ss x ss rays added, into out: their mean. */
+static void put(const image_job *j, psum *p, unsigned char *out)
+{
+    if (j->ss > 1) {   /* (a division the common ss = 1 can skip) */
+        for (int k = 0; k < 3; k++)
+            p->acc[k] /= j->ss * j->ss;
+        p->cover /= j->ss * j->ss;
+    }
+    encode(j, out, p->acc[0], p->acc[1], p->acc[2], p->cover);
+}
+
+/* A pixel whose every ray meets nothing (no colour, no coverage), made
+ * once: a block known to be empty takes it without tracing. */
+static void miss_pixel(const image_job *j, unsigned char *out)
+{
+    static const float none[3] = {0, 0, 0};
+    psum p = {{0, 0, 0}, 0};
+    for (int i = 0; i < j->ss * j->ss; i++)
+        add_ray(j, &p, none, 0);
+    put(j, &p, out);
+}
+
+/* Rays traced at a time: a block's at one a pixel.  The fast path makes
+ * each one's way through its object while the one before it is marched
+ * (vlr_fast_solo), and the camera's rays of a batch, made first, do not
+ * wait for one another. */
+#define VLR_RAYS 16
+
+/* Trace the batch's n rays r and add each to the sums of its pixel, of[i]. */
+static void trace_batch(const image_job *j, vlr_worker *w, const vlr_ray *r, const int *of,
+                        int n, psum *sum)
+{
+    float rgb[VLR_RAYS][3], a[VLR_RAYS];
+    vlr_trace_primary(w, r, n, rgb, a);
+    for (int i = 0; i < n; i++)
+        add_ray(j, &sum[of[i]], rgb[i], a[i]);
+}
+
+/* The pixels x0 .. x1 - 1 x y0 .. y1 - 1 of a block, each the mean of
+ * its ss x ss rays, added in the same order (sy, then sx) as ever. */
+static void block_pixels(const image_job *j, vlr_worker *w, int x0, int y0, int x1, int y1)
+{
+    const vlr_ctx *c = j->c;
+    int ss = j->ss, n = 0;
+    psum sum[VLR_BLOCK * VLR_BLOCK];
+    vlr_ray r[VLR_RAYS];
+    int of[VLR_RAYS];
+    memset(sum, 0, sizeof sum);
+    for (int y = y0; y < y1; y++)
+        for (int sy = 0; sy < ss; sy++)
+            for (int x = x0; x < x1; x++)
+                for (int sx = 0; sx < ss; sx++) {
+                    /* (s + 0.5) / ss is 0.5 for ss = 1 (no division on the common path) */
+                    double ox = ss == 1 ? 0.5 : (sx + 0.5) / ss, oy = ss == 1 ? 0.5 : (sy + 0.5) / ss;
+                    vlr_camera_ray(&c->cam, x + ox, y + oy, &r[n]);
+                    of[n++] = (y - y0) * VLR_BLOCK + (x - x0);
+                    if (n == VLR_RAYS) {
+                        trace_batch(j, w, r, of, n, sum);
+                        n = 0;
+                    }
+                }
+    if (n)
+        trace_batch(j, w, r, of, n, sum);
+    for (int y = y0; y < y1; y++)
+        for (int x = x0; x < x1; x++)
+            put(j, &sum[(y - y0) * VLR_BLOCK + (x - x0)], at(j, x, y));
+}
 
 /* Whether every ray of the view through the image rectangle x0 .. x1 x
  * y0 .. y1 (ss x ss rays a pixel) meets nothing: for each object the
@@ -259,15 +309,12 @@ static void image_tile(void *arg, vlr_worker *w, int x0, int y0, int x1, int y1)
         for (int bx = x0; bx < x1; bx += VLR_BLOCK) {
             int ex = bx + VLR_BLOCK < x1 ? bx + VLR_BLOCK : x1;
             int ey = by + VLR_BLOCK < y1 ? by + VLR_BLOCK : y1;
-            int empty = block_empty(j->c, j->ss, bx, by, ex, ey);
-            if (empty && j->miss_zero)
-                continue;
-            for (int y = by; y < ey; y++)
-                for (int x = bx; x < ex; x++)
-                    if (empty)
+            if (!block_empty(j->c, j->ss, bx, by, ex, ey))
+                block_pixels(j, w, bx, by, ex, ey);
+            else if (!j->miss_zero)
+                for (int y = by; y < ey; y++)
+                    for (int x = bx; x < ex; x++)
                         memcpy(at(j, x, y), j->miss, j->bpp);
-                    else
-                        pixel(j, w, x, y, 0, at(j, x, y));
         }
 }
 
@@ -314,7 +361,7 @@ static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
         return ERR_INSUFFICIENTMEMORY;
     }
     ij.px = px;
-    pixel(&ij, NULL, 0, 0, 1, ij.miss);
+    miss_pixel(&ij, ij.miss);
     ij.miss_zero = 1;
     for (size_t i = 0; i < ij.bpp; i++)
         ij.miss_zero &= !ij.miss[i];

@@ -581,23 +581,6 @@ static void march(path *p)
 
 void vlr_trace(vlr_worker *w, const vlr_ray *r, int depth, int skip, float rgb[3], float *a)
 {
-    /* a primary ray of a scene whose one visible object is a fast DVR or
-     * MIP object: the one stream march would open for it, its fast DVR or
-     * MIP scan and pick, without the streams (DVR 256^2, one thread:
-     * 4.87 -> 4.66 ms) */
-    const vlr_obj *ob = w->c->solo;
-    double t0, t1, best, tbest;
-    float col[3];
-    if (!depth && skip < 0 && ob) {
-        rgb[0] = rgb[1] = rgb[2] = *a = 0;
-        if (!vlr_clip_obj(ob, r, &t0, &t1, NULL, NULL))
-            return;
-        if (ob->type == VL_DVR)
-            vlr_fast_dvr(w->c, ob, r, t0, t1, 0, rgb, a);
-        else if (vlr_fast_mip(w->c, ob, r, t0, t1, &w->pick[ob->index], &best, &tbest, col))
-            over(rgb, a, col, (float)vlr_opacity(best));
-        return;
-    }
     path p = {.w = w, .r = *r, .depth = depth, .level = depth,
               .mask = depth ? VL_REFLECTINOBJECTS : VL_VISIBLE, .skip = skip, .n_cur = 1, .medium = -1};
     march(&p);
@@ -612,4 +595,18 @@ float vlr_transmit(vlr_worker *w, const vlr_ray *r)
               .skip = -1, .n_cur = 1, .medium = -1};
     march(&p);
     return 1 - p.a;
+}
+
+void vlr_trace_primary(vlr_worker *w, const vlr_ray *r, int n, float rgb[][3], float *a)
+{
+    /* a scene whose one visible object is a fast DVR or MIP object: the
+     * one stream march would open for each ray, its fast DVR or MIP scan
+     * and pick, without the streams (DVR 256^2, one thread: 4.87 -> 4.66
+     * ms) */
+    if (w->c->solo) {
+        vlr_fast_solo(w, r, n, rgb, a);
+        return;
+    }
+    for (int i = 0; i < n; i++)
+        vlr_trace(w, &r[i], 0, -1, rgb[i], &a[i]);
 }

@@ -81,8 +81,8 @@ typedef struct vlr_ctx {
     int levels;                /* ray_depth + 1 colour levels, then one for shadows */
     int sum_surf, max_surf;    /* surfaces over all objects, most of one object */
     const vlr_obj *solo;       /* the only object primary rays can see, when it is
-                                  a fast DVR or MIP object: vlr_trace's shortcut;
-                                  or NULL */
+                                  a fast DVR or MIP object: vlr_trace_primary's
+                                  shortcut (vlr_fast_solo); or NULL */
     vlr_cam cam;
 } vlr_ctx;
 
@@ -170,6 +170,8 @@ void vlr_face_normal(const vls_object *o, int f, double n[3]);
  * rays see VL_VISIBLE objects, reflected rays VL_REFLECTINOBJECTS objects
  * but the one they leave (`skip`, -1 for none). */
 void vlr_trace(vlr_worker *w, const vlr_ray *r, int depth, int skip, float rgb[3], float *a);
+/* vlr_trace of primary rays r[0 .. n-1], in turn. */
+void vlr_trace_primary(vlr_worker *w, const vlr_ray *r, int n, float rgb[][3], float *a);
 
 /* Transmittance along a shadow ray through the VL_CASTSHADOWS objects. */
 float vlr_transmit(vlr_worker *w, const vlr_ray *r);
@@ -201,6 +203,9 @@ void vlr_fast_dvr(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double 
  * replaces it. */
 int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t0, double t1,
                  double *pick, double *best, double *tbest, float col[3]);
+/* Primary rays r[0 .. n-1] of a scene whose one visible object is a fast
+ * DVR or MIP object (c->solo), as vlr_trace would composite them. */
+void vlr_fast_solo(vlr_worker *w, const vlr_ray *r, int n, float rgb[][3], float *a);
 
 /* ---- shading (shade.c) -------------------------------------------------------- */
 
