@@ -594,6 +594,7 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     ray_step(ob, ob->view.d, fa->view_xd);
     for (int a = 0; a < 3; a++)
         fa->view_inv[a] = 1 / fa->view_xd[a];
+    fa->way4 = fa->simd && vlr_simd_ok();
     if (vlp_nofast("map"))
         return;
     const vlp_fast *f = fa->pf;
@@ -744,8 +745,8 @@ static int fray_init(fray *fr, const vlr_obj *ob, const vlr_ray *r, double t0, d
 }
 
 /* The map cell of the view's line through voxel point x: its index, -1
- * when the line meets no unit that is not empty, -2 when x is not finite
- * (no answer). */
+ * when the line misses the grid (it meets no unit), -2 when x is not
+ * finite (no answer). */
 static ptrdiff_t vmap_cell(const vlr_vmap *vm, const double x[3])
 {
     double uv[2];
@@ -754,8 +755,7 @@ static ptrdiff_t vmap_cell(const vlr_vmap *vm, const double x[3])
         return -2;
     if (!(uv[0] >= 0 && uv[0] < vm->gu && uv[1] >= 0 && uv[1] < vm->gv))
         return -1;   /* off the grid: past every unit */
-    size_t c = (size_t)uv[1] * (size_t)vm->gu + (size_t)uv[0];   /* >= 0: the casts floor */
-    return vm->lo[c] <= vm->hi[c] ? (ptrdiff_t)c : -1;
+    return (ptrdiff_t)vlr_vmap_index(vm, uv[0], uv[1]);
 }
 
 /* The view's rays through the image rectangle x0 .. x1 x y0 .. y1 (pixel
@@ -797,15 +797,7 @@ static int fray_narrow(const vlr_obj *ob, const vlr_ray *r, fray *fr, long *k)
     ptrdiff_t c = vmap_cell(vm, fr->xs);
     if (c < 0)
         return c == -2;
-    double xm = fr->xs[vm->m], inv = fr->inv[vm->m];
-    double ka = (vm->lo[c] - xm) * inv, kb = (vm->hi[c] - xm) * inv;
-    /* a sample or two to spare for the rounding of xs + k xd */
-    double first = (ka < kb ? ka : kb) - 1, end = (ka < kb ? kb : ka) + 2;
-    if (!(end > 0 && first < (double)fr->n))
-        return 0;
-    *k = first > 0 ? (long)first : 0;
-    fr->n = end < (double)fr->n ? (long)end : fr->n;
-    return *k < fr->n;
+    return vlr_vmap_narrow(vm, (size_t)c, fr, k);
 }
 
 /* Coordinate x clamped to the voxels of axis a. */
@@ -1682,53 +1674,62 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
 
 /* ---- primary rays of a lone object ------------------------------------------ */
 
-/* A ray's way through the object, made before its samples are taken:
- * `live` when it has samples, from k on its line fr, entering at t0. */
-typedef struct sray {
-    int live;
-    double t0;
-    fray fr;
-    long k;
-} sray;
-
-static void solo_way(const vlr_obj *ob, const vlr_ray *r, sray *s)
+void vlr_solo_way(const vlr_obj *ob, const vlr_ray *r, vlr_sray *s)
 {
     double t1;
     s->live = vlr_clip_obj(ob, r, &s->t0, &t1, NULL, NULL) && fray_init(&s->fr, ob, r, s->t0, t1) &&
               fray_narrow(ob, r, &s->fr, &s->k);
 }
 
+/* The ways of rays r[0 .. n-1] (n <= 4) into s: four of the view at once
+ * where they can be. */
+static void solo_ways(const vlr_obj *ob, const vlr_ray *r, int n, vlr_sray *s)
+{
+    unsigned rest = (1u << n) - 1;
+    if (n == 4 && ob->fast->way4 && vlr_view_ray(ob, &r[0]) && vlr_view_ray(ob, &r[1]) &&
+        vlr_view_ray(ob, &r[2]) && vlr_view_ray(ob, &r[3]))
+        rest = vlr_solo_way4(ob, r, s);
+    for (; rest; rest &= rest - 1)
+        vlr_solo_way(ob, &r[__builtin_ctz(rest)], &s[__builtin_ctz(rest)]);
+}
+
 /* Each ray's way is a chain of dependent operations (clip, line, view
- * map) some hundred cycles long, which its samples wait for: made one
- * ray ahead, it runs while the ray before is marched (DVR 256^2 2%
- * faster, one thread or two, than at the ray's own turn; two rays ahead
- * no faster).  The float DVR's walk to the first cell that is not clear
- * stays in the march: made ahead too, DVR 256^2 took 3% longer (its
- * mispredicted branches, before the march in program order, threw away
- * the march's work begun). */
+ * map) some hundred cycles long, which its samples wait for: made ahead,
+ * the next four rays' run while the four before are marched (one ray
+ * ahead, each made alone: DVR 256^2 2% faster, one thread or two, than
+ * at the ray's own turn; two ahead no faster).  Four of the view made at
+ * once (vlr_solo_way4) take 190 instructions a ray where one alone took
+ * 680 (callgrind, DVR 256^2): DVR 256^2 two threads 1.99 -> 1.80 ms, one
+ * 3.55 -> 3.15; DVR 512^2 6.93 -> 6.18; MIP 512^2 23.9 -> 22.4.  The
+ * float DVR's walk to the first cell that is not clear stays in the
+ * march: made ahead too, DVR 256^2 took 3% longer (its mispredicted
+ * branches, before the march in program order, threw away the march's
+ * work begun). */
 void vlr_fast_solo(vlr_worker *w, const vlr_ray *r, int n, float rgb[][3], float *a)
 {
     const vlr_ctx *c = w->c;
     const vlr_obj *ob = c->solo;
-    sray s[2];
+    vlr_sray s[2][4];
     double best, tbest;
     float col[3];
-    if (n > 0)
-        solo_way(ob, &r[0], &s[0]);
-    for (int i = 0; i < n; i++) {
-        const sray *q = &s[i & 1];
-        if (i + 1 < n)
-            solo_way(ob, &r[i + 1], &s[(i + 1) & 1]);
-        rgb[i][0] = rgb[i][1] = rgb[i][2] = a[i] = 0;
-        if (!q->live)
-            continue;
-        if (ob->type == VL_DVR) {
-            dvr_march(c, ob, &r[i], &q->fr, q->k, q->t0, 0, rgb[i], &a[i]);
-        } else if (mip_march(c, ob, &q->fr, q->k, q->t0, &w->pick[ob->index], &best, &tbest, col)) {
-            float alpha = (float)vlr_opacity(best);   /* over a ray with nothing yet */
-            for (int k = 0; k < 3; k++)
-                rgb[i][k] += alpha * col[k];
-            a[i] += alpha;
+    solo_ways(ob, r, n < 4 ? n : 4, s[0]);
+    for (int i0 = 0; i0 < n; i0 += 4) {
+        const vlr_sray *q = s[(i0 >> 2) & 1];
+        if (i0 + 4 < n)
+            solo_ways(ob, &r[i0 + 4], n - i0 - 4 < 4 ? n - i0 - 4 : 4, s[((i0 >> 2) + 1) & 1]);
+        for (int i = i0; i < i0 + 4 && i < n; i++, q++) {
+            rgb[i][0] = rgb[i][1] = rgb[i][2] = a[i] = 0;
+            if (!q->live)
+                continue;
+            if (ob->type == VL_DVR) {
+                dvr_march(c, ob, &r[i], &q->fr, q->k, q->t0, 0, rgb[i], &a[i]);
+            } else if (mip_march(c, ob, &q->fr, q->k, q->t0, &w->pick[ob->index], &best, &tbest,
+                                 col)) {
+                float alpha = (float)vlr_opacity(best);   /* over a ray with nothing yet */
+                for (int k = 0; k < 3; k++)
+                    rgb[i][k] += alpha * col[k];
+                a[i] += alpha;
+            }
         }
     }
 }

@@ -2,8 +2,8 @@
  * fast.h - what the two files of the fast path share (fast.c: the loops;
  * fast_simd.c: the AVX2 scan that finds, eight MIP samples at a time, the
  * samples worth evaluating exactly, the AVX2 shading of four DVR
- * samples at once, and the float paths: DVR of eight samples at once,
- * MIP picks).
+ * samples at once, the float paths: DVR of eight samples at once, MIP
+ * picks; and the ways of four primary rays at once).
  *
  * The scan works in float and is only a filter: it drops a sample only
  * when its float value lies below the greatest value so far, or below
@@ -43,6 +43,25 @@ typedef struct fray {
     double inv[3];                /* 1 / xd */
     long n;
 } fray;
+
+/* A primary ray's way through a lone fast object (vlr_fast_solo), made
+ * before its samples are taken: `live` when it has samples, from k on
+ * its line fr, entering at t0. */
+typedef struct vlr_sray {
+    int live;
+    double t0;
+    fray fr;
+    long k;
+} vlr_sray;
+
+/* Ray r's way through object ob: its clip, line and view map (fast.c). */
+void vlr_solo_way(const vlr_obj *ob, const vlr_ray *r, vlr_sray *s);
+/* The ways of four rays of ob's view (vlr_view_ray) at once, lane by
+ * lane with vlr_solo_way's operations in its order (AVX2), so the same
+ * bits; a lane the common case does not cover (an origin that is not
+ * finite, a count of samples its first guess does not give, a line the
+ * map cannot place) is left out: bit i of the result, for vlr_solo_way. */
+unsigned vlr_solo_way4(const vlr_obj *ob, const vlr_ray r[4], vlr_sray s[4]);
 
 /* The float form of a ray and its object for a scan. */
 typedef struct vlr_scan {
@@ -119,6 +138,30 @@ typedef struct vlr_f8ray {
     float H[VLR_FAST_LIGHTS][3];
 } vlr_f8ray;
 
+/* The map's cell at grid point (u, v), both >= 0 and within the grid. */
+static inline size_t vlr_vmap_index(const vlr_vmap *vm, double u, double v)
+{
+    return (size_t)v * (size_t)vm->gu + (size_t)u;   /* the casts floor */
+}
+
+/* Leave out of ray fr, of the view, the samples its map cell c says lie
+ * in empty units: the first left in *k (from 0), fr->n past the last; 0
+ * when none is. */
+static inline int vlr_vmap_narrow(const vlr_vmap *vm, size_t c, fray *fr, long *k)
+{
+    if (!(vm->lo[c] <= vm->hi[c]))
+        return 0;   /* the line meets no unit that is not empty */
+    double xm = fr->xs[vm->m], inv = fr->inv[vm->m];
+    double ka = (vm->lo[c] - xm) * inv, kb = (vm->hi[c] - xm) * inv;
+    /* a sample or two to spare for the rounding of xs + k xd */
+    double first = (ka < kb ? ka : kb) - 1, end = (ka < kb ? kb : ka) + 2;
+    if (!(end > 0 && first < (double)fr->n))
+        return 0;
+    *k = first > 0 ? (long)first : 0;
+    fr->n = end < (double)fr->n ? (long)end : fr->n;
+    return *k < fr->n;
+}
+
 /* An object's fast path: its program's fast form, and what the view adds
  * to it (vlr_fast_setup, vlr_fast_view). */
 typedef struct vlr_fast {
@@ -151,6 +194,7 @@ typedef struct vlr_fast {
     vlr_f8 f8;
     vlr_f8ray view8;              /* the view's rays' shading terms in float */
     vlr_vmap *vmap;               /* NULL: no orthographic view, or no memory for it */
+    int way4;                     /* the view's rays' ways four at a time (vlr_solo_way4) */
     fshade view;                  /* an orthographic view's rays (ob->view set): their */
     double view_xd[3], view_inv[3];   /* shading terms, sample step and its inverse,
                                          made once a frame */

@@ -26,9 +26,12 @@
  * their values and opacities (the transfer function's pieces), their
  * weights front to back (a prefix product of the transparencies), and
  * the colours of those in inner cells from the same twelve gathers eight
- * lanes wide (fused multiply-adds allowed: its results are held to
- * 1/255, not to the doubles' bits).  vlr_scan_max gives a MIP ray's
- * first sample of the greatest float value.
+ * lanes wide (four of them its values' own: fused multiply-adds allowed,
+ * its results are held to 1/255, not to the doubles' bits).
+ * vlr_scan_max gives a MIP ray's first sample of the greatest float
+ * value.  vlr_walk_clear and vlr_solo_way4 place samples and make rays'
+ * ways in doubles, four lanes with the scalar operations each, so the
+ * same bits (tests/perf checks both lane by lane).
  */
 #include <math.h>
 
@@ -515,6 +518,136 @@ __attribute__((target("avx2,fma"))) long vlr_walk_clear(const vlr_fast *fa, cons
     return fr->n;
 }
 
+/* ---- four rays' ways through a lone object ------------------------------------ */
+
+#define WAY4 __attribute__((target("avx2,fma")))
+
+/* clip.c's slab on one axis for four origins o: [*a, *b] narrowed to
+ * where o + t d lies in [lo, hi] (inv = 1 / d), *live cleared where the
+ * ray misses (d = 0, o outside: o is finite) */
+WAY4 static void slab4(__m256d o, double d, double inv, double lo, double hi, __m256d *a,
+                       __m256d *b, __m256d *live)
+{
+    if (d == 0) {
+        *live = _mm256_and_pd(*live, _mm256_and_pd(_mm256_cmp_pd(o, _mm256_set1_pd(lo), _CMP_GE_OQ),
+                                                   _mm256_cmp_pd(o, _mm256_set1_pd(hi), _CMP_LE_OQ)));
+        return;
+    }
+    __m256d vi = _mm256_set1_pd(inv);
+    __m256d ta = _mm256_mul_pd(_mm256_sub_pd(_mm256_set1_pd(lo), o), vi);
+    __m256d tb = _mm256_mul_pd(_mm256_sub_pd(_mm256_set1_pd(hi), o), vi);
+    __m256d sw = _mm256_cmp_pd(ta, tb, _CMP_GT_OQ);
+    __m256d t0 = _mm256_blendv_pd(ta, tb, sw), t1 = _mm256_blendv_pd(tb, ta, sw);
+    *a = _mm256_blendv_pd(*a, t0, _mm256_cmp_pd(t0, *a, _CMP_GT_OQ));
+    *b = _mm256_blendv_pd(*b, t1, _mm256_cmp_pd(t1, *b, _CMP_LT_OQ));
+}
+
+/* ((m0 p0 + m1 p1) + m2 p2) + m3: vl_mat_point's and to_voxels' order */
+WAY4 static __m256d affine4(const double m[4], const __m256d p[3])
+{
+    __m256d x = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(m[0]), p[0]),
+                              _mm256_mul_pd(_mm256_set1_pd(m[1]), p[1]));
+    x = _mm256_add_pd(x, _mm256_mul_pd(_mm256_set1_pd(m[2]), p[2]));
+    return _mm256_add_pd(x, _mm256_set1_pd(m[3]));
+}
+
+/* clip.c's clip_dir, fast.c's fray_init and fray_narrow, four lanes at a
+ * time (the direction, the view's, is every lane's) */
+WAY4 unsigned vlr_solo_way4(const vlr_obj *ob, const vlr_ray r[4], vlr_sray s[4])
+{
+    const vls_object *o = ob->o;
+    const vlr_dir *v = &ob->view;
+    const vlr_fast *fa = ob->fast;
+    const vlr_vmap *vm = fa->vmap;
+    if (!vl_v3_finite(v->d) || (v->d[0] == 0 && v->d[1] == 0 && v->d[2] == 0))
+        return 15;
+    __m256d zero = _mm256_setzero_pd(), inf = _mm256_set1_pd(INFINITY), sign = _mm256_set1_pd(-0.0);
+    __m256d O[3], OO[3], P[3], X[3];
+    __m256d live = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+    for (int i = 0; i < 3; i++) {
+        O[i] = _mm256_setr_pd(r[0].o[i], r[1].o[i], r[2].o[i], r[3].o[i]);
+        live = _mm256_and_pd(live, _mm256_cmp_pd(_mm256_andnot_pd(sign, O[i]), inf, _CMP_LT_OQ));
+    }
+    __m256d rest = _mm256_xor_pd(live, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)));
+    /* the world box, then the region in object space */
+    __m256d tmax = _mm256_setr_pd(r[0].tmax, r[1].tmax, r[2].tmax, r[3].tmax), a = zero, b = tmax;
+    for (int k = 0; k < 3; k++)
+        slab4(O[k], v->d[k], v->dinv[k], o->lo[k], o->hi[k], &a, &b, &live);
+    live = _mm256_and_pd(live, _mm256_cmp_pd(a, b, _CMP_LT_OQ));
+    for (int i = 0; i < 3; i++)
+        OO[i] = affine4(o->inv.m[i], O);
+    a = zero;
+    b = tmax;
+    for (int k = 0; k < 3; k++)
+        slab4(OO[k], v->od[k], v->inv[k], o->dlo[k], o->dhi[k], &a, &b, &live);
+    live = _mm256_and_pd(live, _mm256_and_pd(_mm256_cmp_pd(a, b, _CMP_LT_OQ),
+                                             _mm256_cmp_pd(_mm256_andnot_pd(sign, b), inf, _CMP_LT_OQ)));
+    /* the count of samples: the guess m (ceil, clamped to [0, 1e15]) is
+     * it when t0 + (m - 1/2) s < t1 (or m = 0) and not t0 + (m + 1/2) s <
+     * t1; else the lane is left to fray_init's loops */
+    __m256d st = _mm256_set1_pd(ob->step), half = _mm256_set1_pd(0.5);
+    __m256d m = _mm256_round_pd(
+        _mm256_sub_pd(_mm256_mul_pd(_mm256_sub_pd(b, a), _mm256_set1_pd(fa->inv_step)), half),
+        _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC);
+    __m256d some = _mm256_cmp_pd(m, zero, _CMP_GT_OQ);
+    m = _mm256_and_pd(_mm256_min_pd(m, _mm256_set1_pd(1e15)), some);
+    __m256d lo_ok = _mm256_or_pd(
+        _mm256_cmp_pd(m, zero, _CMP_EQ_OQ),
+        _mm256_cmp_pd(_mm256_add_pd(a, _mm256_mul_pd(_mm256_sub_pd(m, half), st)), b, _CMP_LT_OQ));
+    __m256d hi_ok =
+        _mm256_cmp_pd(_mm256_add_pd(a, _mm256_mul_pd(_mm256_add_pd(m, half), st)), b, _CMP_NLT_UQ);
+    rest = _mm256_or_pd(rest, _mm256_andnot_pd(_mm256_and_pd(lo_ok, hi_ok), live));
+    live = _mm256_and_pd(live, some);
+    /* the first sample's place in voxels */
+    __m256d ts = _mm256_add_pd(a, _mm256_set1_pd(0.5 * ob->step));
+    for (int i = 0; i < 3; i++)
+        P[i] = _mm256_add_pd(O[i], _mm256_mul_pd(_mm256_set1_pd(v->d[i]), ts));
+    for (int i = 0; i < 3; i++)
+        X[i] = affine4(fa->w2v[i], P);
+    /* the map's (u, v): a lane that is not a number keeps all its samples */
+    __m256d U = zero, V = zero, placed = zero;
+    if (vm) {
+        __m256d xm = X[vm->m];
+        U = _mm256_mul_pd(_mm256_sub_pd(_mm256_sub_pd(X[vm->a], _mm256_mul_pd(_mm256_set1_pd(vm->ra), xm)),
+                                        _mm256_set1_pd(vm->u0)),
+                          _mm256_set1_pd(vm->inv_h));
+        V = _mm256_mul_pd(_mm256_sub_pd(_mm256_sub_pd(X[vm->b], _mm256_mul_pd(_mm256_set1_pd(vm->rb), xm)),
+                                        _mm256_set1_pd(vm->v0)),
+                          _mm256_set1_pd(vm->inv_h));
+        placed = _mm256_cmp_pd(U, V, _CMP_ORD_Q);
+        __m256d on = _mm256_and_pd(
+            _mm256_and_pd(_mm256_cmp_pd(U, zero, _CMP_GE_OQ), _mm256_cmp_pd(U, _mm256_set1_pd(vm->gu), _CMP_LT_OQ)),
+            _mm256_and_pd(_mm256_cmp_pd(V, zero, _CMP_GE_OQ), _mm256_cmp_pd(V, _mm256_set1_pd(vm->gv), _CMP_LT_OQ)));
+        live = _mm256_and_pd(live, _mm256_or_pd(on, _mm256_xor_pd(placed, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)))));
+    }
+    double t0[4], n[4], x[3][4], u[4], w[4];
+    _mm256_storeu_pd(t0, a);
+    _mm256_storeu_pd(n, m);
+    _mm256_storeu_pd(u, U);
+    _mm256_storeu_pd(w, V);
+    for (int i = 0; i < 3; i++)
+        _mm256_storeu_pd(x[i], X[i]);
+    unsigned out = (unsigned)_mm256_movemask_pd(rest), in = (unsigned)_mm256_movemask_pd(live);
+    unsigned map = (unsigned)_mm256_movemask_pd(placed);
+    for (int j = 0; j < 4; j++) {
+        vlr_sray *q = &s[j];
+        fray *fr = &q->fr;
+        q->live = 0;
+        if (out >> j & 1 || !(in >> j & 1))
+            continue;
+        q->t0 = t0[j];
+        for (int i = 0; i < 3; i++) {
+            fr->xs[i] = x[i][j];
+            fr->xd[i] = fa->view_xd[i];
+            fr->inv[i] = fa->view_inv[i];
+        }
+        fr->n = (long)n[j];
+        q->k = 0;
+        q->live = !(map >> j & 1) || vlr_vmap_narrow(vm, vlr_vmap_index(vm, u[j], w[j]), fr, &q->k);
+    }
+    return out & 15;
+}
+
 /* ---- the lean shading of four samples ---------------------------------------- */
 
 #if VLR_SHADE4
@@ -678,6 +811,11 @@ long vlr_walk_clear(const vlr_fast *fa, const fray *fr, long k)
 {
     (void)fa, (void)fr, (void)k;
     return 0;   /* not called: vlr_simd_ok() is 0 */
+}
+unsigned vlr_solo_way4(const vlr_obj *ob, const vlr_ray r[4], vlr_sray s[4])
+{
+    (void)ob, (void)r, (void)s;
+    return 15;   /* every lane left to vlr_solo_way */
 }
 int vlr_dvr8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc, long k, int valid,
              float rgb[3], float *acc, float kk[8], unsigned *edge)

@@ -26,7 +26,9 @@
  * Apart, the cells' bits and the fine grid the fast path skips by are
  * checked against their definition, and the float DVR's walk to a ray's
  * first cell that is not clear against the bits (test_clear_cells); so
- * is each scene's view map, ray by ray (map_check).
+ * is each scene's view map, ray by ray (map_check), and the ways of a
+ * lone object's primary rays made four at once against one at a time
+ * (way_check).
  */
 #include "api/api.h"
 #include "model/eval.h"
@@ -286,6 +288,52 @@ static void map_check(const vlr_ctx *c, const vlr_obj *ob)
     assert_true(seen > 0);
 }
 
+/* Four rays' ways through the object at once (vlr_solo_way4) against
+ * one at a time (vlr_solo_way), bit for bit: rays four a pixel each way
+ * over the image and half as far again around it, in fours along a row,
+ * and fours with an origin that is not finite among them (left to the
+ * one at a time, as are under 1% of the others). */
+static void way_check(const vlr_ctx *c, const vlr_obj *ob)
+{
+    int live = 0, lanes = 0, left = 0;   /* lanes of finite origins, of them left out */
+    for (int j = -2 * H; j < 6 * H; j++)
+        for (int i = -2 * W; i < 6 * W; i += 4) {
+            vlr_ray r[4];
+            vlr_sray one[4], four[4];
+            for (int l = 0; l < 4; l++)
+                vlr_camera_ray(&c->cam, (i + l + 0.5) / 4, (j + 0.5) / 4, &r[l]);
+            int q = (i + 2 * W) / 4;   /* >= 0 */
+            if (j == 0 && q % 2 == 0)
+                r[q / 2 % 4].o[q / 2 % 3] = q % 4 ? NAN : -INFINITY;
+            unsigned rest = vlr_solo_way4(ob, r, four);
+            for (int l = 0; l < 4; l++) {
+                vlr_solo_way(ob, &r[l], &one[l]);
+                if (!vl_v3_finite(r[l].o))
+                    assert_true(rest >> l & 1);
+                else
+                    lanes++, left += rest >> l & 1;
+                if (rest >> l & 1)
+                    continue;
+                if (one[l].live != four[l].live)
+                    fail_msg("ray (%d, %d)/4: live %d one at a time, %d four at once", i + l, j,
+                             one[l].live, four[l].live);
+                if (!one[l].live)
+                    continue;
+                live++;
+                const vlr_sray *a = &one[l], *b = &four[l];
+                if (memcmp(&a->t0, &b->t0, sizeof a->t0) || a->k != b->k || a->fr.n != b->fr.n ||
+                    memcmp(a->fr.xs, b->fr.xs, sizeof a->fr.xs) ||
+                    memcmp(a->fr.xd, b->fr.xd, sizeof a->fr.xd) ||
+                    memcmp(a->fr.inv, b->fr.inv, sizeof a->fr.inv))
+                    fail_msg("ray (%d, %d)/4: t0 %.17g %.17g, k %ld %ld, n %ld %ld, xs %.17g %.17g",
+                             i + l, j, a->t0, b->t0, a->k, b->k, a->fr.n, b->fr.n, a->fr.xs[0],
+                             b->fr.xs[0]);
+            }
+        }
+    assert_true(live > 0);
+    assert_true(left * 100 < lanes);   /* the common case is the four at once */
+}
+
 /* Render sc with VL_NOFAST = nofast (NULL: unset) on `threads` threads;
  * the pixels (malloc'd).  fast: whether the object took the fast path;
  * paths: the P_ bits. */
@@ -369,6 +417,8 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
     const vlr_fast *fa = c.objs[0].fast;
     if (fa && fa->vmap)
         map_check(&c, &c.objs[0]);
+    if (fa && fa->way4 && c.solo == &c.objs[0] && c.cam.ortho)
+        way_check(&c, &c.objs[0]);
     *paths = !fa ? 0
                  : (fa->shade4 ? P_FOUR : 0) | (fa->simd_dvr ? P_SCAN : 0) |
                        (fa->pf->n_gap > 0 ? P_GAP : 0) | (fa->dvr8 ? P_F8 : 0) |
