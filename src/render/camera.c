@@ -74,6 +74,7 @@ void vlr_camera_init(vlr_cam *cam, const vls_scene *s, const vlr_obj *objs, int 
     vl_v3_cross(cam->r, cam->u, cam->d);
     if (!ok)                                     /* no frame: every ray empty */
         vl_v3_set(cam->d, NAN, NAN, NAN);
+    cam->unit = is_unit(cam->d);
     if (cam->ortho)
         vl_v3_copy(cam->centre, k->lookat);
     else
@@ -154,7 +155,7 @@ void vlr_camera_ray(const vlr_cam *cam, double px, double py, vlr_ray *r)
             unit3(r->d);
         }
     }
-    if (!is_unit(r->d) || !vl_v3_finite(r->o)) {
+    if (!(cam->ortho ? cam->unit : is_unit(r->d)) || !vl_v3_finite(r->o)) {
         vl_v3_set(r->d, 0, 0, 1);
         vl_v3_copy(r->o, cam->eye);
         r->tmax = 0;

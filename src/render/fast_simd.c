@@ -551,6 +551,46 @@ WAY4 static __m256d affine4(const double m[4], const __m256d p[3])
     return _mm256_add_pd(x, _mm256_set1_pd(m[3]));
 }
 
+WAY4 unsigned vlr_camera_ray4(const vlr_cam *cam, const double px[4], const double py[4],
+                              vlr_ray r[4])
+{
+    if (!cam->ortho || !cam->unit)
+        return 15;
+    __m256d half = _mm256_set1_pd(0.5), sign = _mm256_set1_pd(-0.0);
+    __m256d A = _mm256_mul_pd(
+        _mm256_sub_pd(_mm256_div_pd(_mm256_loadu_pd(px), _mm256_set1_pd(cam->w)), half),
+        _mm256_set1_pd(cam->ww));
+    __m256d B = _mm256_mul_pd(
+        _mm256_sub_pd(_mm256_div_pd(_mm256_loadu_pd(py), _mm256_set1_pd(cam->h)), half),
+        _mm256_set1_pd(cam->wh));
+    __m256d nB = _mm256_xor_pd(B, sign), P[3], dot, ok = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+    /* the window point centre + a r - b u, and the start before the
+     * objects' sphere along d */
+    for (int i = 0; i < 3; i++) {
+        P[i] = _mm256_add_pd(_mm256_set1_pd(cam->centre[i]), _mm256_mul_pd(_mm256_set1_pd(cam->r[i]), A));
+        P[i] = _mm256_add_pd(P[i], _mm256_mul_pd(_mm256_set1_pd(cam->u[i]), nB));
+    }
+    dot = _mm256_mul_pd(_mm256_sub_pd(_mm256_set1_pd(cam->sc[0]), P[0]), _mm256_set1_pd(cam->d[0]));
+    for (int i = 1; i < 3; i++)
+        dot = _mm256_add_pd(dot, _mm256_mul_pd(_mm256_sub_pd(_mm256_set1_pd(cam->sc[i]), P[i]),
+                                               _mm256_set1_pd(cam->d[i])));
+    __m256d t = _mm256_sub_pd(_mm256_sub_pd(dot, _mm256_set1_pd(cam->sr)), _mm256_set1_pd(1));
+    double o[3][4];
+    for (int i = 0; i < 3; i++) {
+        __m256d x = _mm256_add_pd(P[i], _mm256_mul_pd(_mm256_set1_pd(cam->d[i]), t));
+        ok = _mm256_and_pd(ok, _mm256_cmp_pd(_mm256_andnot_pd(sign, x), _mm256_set1_pd(INFINITY), _CMP_LT_OQ));
+        _mm256_storeu_pd(o[i], x);
+    }
+    for (int j = 0; j < 4; j++) {
+        for (int i = 0; i < 3; i++) {
+            r[j].o[i] = o[i][j];
+            r[j].d[i] = cam->d[i];
+        }
+        r[j].tmax = INFINITY;
+    }
+    return ~(unsigned)_mm256_movemask_pd(ok) & 15;
+}
+
 /* clip.c's clip_dir, fast.c's fray_init and fray_narrow, four lanes at a
  * time (the direction, the view's, is every lane's) */
 WAY4 unsigned vlr_solo_way4(const vlr_obj *ob, const vlr_ray r[4], vlr_sray s[4])
@@ -816,6 +856,11 @@ unsigned vlr_solo_way4(const vlr_obj *ob, const vlr_ray r[4], vlr_sray s[4])
 {
     (void)ob, (void)r, (void)s;
     return 15;   /* every lane left to vlr_solo_way */
+}
+unsigned vlr_camera_ray4(const vlr_cam *cam, const double px[4], const double py[4], vlr_ray r[4])
+{
+    (void)cam, (void)px, (void)py, (void)r;
+    return 15;   /* every lane left to vlr_camera_ray */
 }
 int vlr_dvr8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc, long k, int valid,
              float rgb[3], float *acc, float kk[8], unsigned *edge)

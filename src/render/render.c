@@ -232,16 +232,26 @@ static void miss_pixel(const image_job *j, unsigned char *out)
 }
 
 /* Rays traced at a time: a block's at one a pixel.  The fast path makes
- * each one's way through its object while the one before it is marched
- * (vlr_fast_solo), and the camera's rays of a batch, made first, do not
- * wait for one another. */
+ * their ways through its object ahead of their marches (vlr_fast_solo),
+ * and the camera's rays of a batch, made first (four at once where the
+ * view is orthographic), do not wait for one another. */
 #define VLR_RAYS 16
 
-/* Trace the batch's n rays r and add each to the sums of its pixel, of[i]. */
-static void trace_batch(const image_job *j, vlr_worker *w, const vlr_ray *r, const int *of,
-                        int n, psum *sum)
+/* Trace the rays through the batch's n image points (px, py) and add
+ * each to the sums of its pixel, of[i]. */
+static void trace_batch(const image_job *j, vlr_worker *w, const double *px, const double *py,
+                        const int *of, int n, psum *sum)
 {
+    const vlr_cam *cam = &j->c->cam;
+    vlr_ray r[VLR_RAYS];
     float rgb[VLR_RAYS][3], a[VLR_RAYS];
+    for (int i = 0; i < n; i += 4) {
+        unsigned rest = n - i < 4 ? (1u << (n - i)) - 1 : vlr_camera_ray4(cam, &px[i], &py[i], &r[i]);
+        for (; rest; rest &= rest - 1) {
+            int k = i + __builtin_ctz(rest);
+            vlr_camera_ray(cam, px[k], py[k], &r[k]);
+        }
+    }
     vlr_trace_primary(w, r, n, rgb, a);
     for (int i = 0; i < n; i++)
         add_ray(j, &sum[of[i]], rgb[i], a[i]);
@@ -251,10 +261,9 @@ static void trace_batch(const image_job *j, vlr_worker *w, const vlr_ray *r, con
  * its ss x ss rays, added in the same order (sy, then sx) as ever. */
 static void block_pixels(const image_job *j, vlr_worker *w, int x0, int y0, int x1, int y1)
 {
-    const vlr_ctx *c = j->c;
     int ss = j->ss, n = 0;
     psum sum[VLR_BLOCK * VLR_BLOCK];
-    vlr_ray r[VLR_RAYS];
+    double px[VLR_RAYS], py[VLR_RAYS];
     int of[VLR_RAYS];
     memset(sum, 0, sizeof sum);
     for (int y = y0; y < y1; y++)
@@ -262,16 +271,16 @@ static void block_pixels(const image_job *j, vlr_worker *w, int x0, int y0, int 
             for (int x = x0; x < x1; x++)
                 for (int sx = 0; sx < ss; sx++) {
                     /* (s + 0.5) / ss is 0.5 for ss = 1 (no division on the common path) */
-                    double ox = ss == 1 ? 0.5 : (sx + 0.5) / ss, oy = ss == 1 ? 0.5 : (sy + 0.5) / ss;
-                    vlr_camera_ray(&c->cam, x + ox, y + oy, &r[n]);
+                    px[n] = x + (ss == 1 ? 0.5 : (sx + 0.5) / ss);
+                    py[n] = y + (ss == 1 ? 0.5 : (sy + 0.5) / ss);
                     of[n++] = (y - y0) * VLR_BLOCK + (x - x0);
                     if (n == VLR_RAYS) {
-                        trace_batch(j, w, r, of, n, sum);
+                        trace_batch(j, w, px, py, of, n, sum);
                         n = 0;
                     }
                 }
     if (n)
-        trace_batch(j, w, r, of, n, sum);
+        trace_batch(j, w, px, py, of, n, sum);
     for (int y = y0; y < y1; y++)
         for (int x = x0; x < x1; x++)
             put(j, &sum[(y - y0) * VLR_BLOCK + (x - x0)], at(j, x, y));

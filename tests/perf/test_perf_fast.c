@@ -292,16 +292,27 @@ static void map_check(const vlr_ctx *c, const vlr_obj *ob)
  * one at a time (vlr_solo_way), bit for bit: rays four a pixel each way
  * over the image and half as far again around it, in fours along a row,
  * and fours with an origin that is not finite among them (left to the
- * one at a time, as are under 1% of the others). */
+ * one at a time, as are under 1% of the others).  The camera's rays
+ * made four at once (vlr_camera_ray4) are checked the same way. */
 static void way_check(const vlr_ctx *c, const vlr_obj *ob)
 {
     int live = 0, lanes = 0, left = 0;   /* lanes of finite origins, of them left out */
     for (int j = -2 * H; j < 6 * H; j++)
         for (int i = -2 * W; i < 6 * W; i += 4) {
-            vlr_ray r[4];
+            vlr_ray r[4], r4[4];
             vlr_sray one[4], four[4];
+            double px[4], py[4];
+            for (int l = 0; l < 4; l++) {
+                px[l] = (i + l + 0.5) / 4;
+                py[l] = (j + 0.5) / 4;
+                vlr_camera_ray(&c->cam, px[l], py[l], &r[l]);
+            }
+            unsigned cam_rest = vlr_camera_ray4(&c->cam, px, py, r4);
             for (int l = 0; l < 4; l++)
-                vlr_camera_ray(&c->cam, (i + l + 0.5) / 4, (j + 0.5) / 4, &r[l]);
+                if (!(cam_rest >> l & 1) && memcmp(&r[l], &r4[l], sizeof r[l]))
+                    fail_msg("the camera's ray (%g, %g): origin %.17g %.17g, four at once %.17g %.17g",
+                             px[l], py[l], r[l].o[0], r[l].o[1], r4[l].o[0], r4[l].o[1]);
+            assert_int_equal(cam_rest, 0);
             int q = (i + 2 * W) / 4;   /* >= 0 */
             if (j == 0 && q % 2 == 0)
                 r[q / 2 % 4].o[q / 2 % 3] = q % 4 ? NAN : -INFINITY;
