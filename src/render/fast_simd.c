@@ -354,11 +354,13 @@ DVR8 static void gradient8(const vlr_scan *sc, const place8 *pl, __m256i off, __
             g[r] = _mm256_i32gather_epi32(
                 b, _mm256_add_epi32(off, _mm256_set1_epi32(grad_row[r][0] * sc->st[1] + grad_row[r][1] * sc->st[2])), 1);
     g[1] = pl->row[0], g[2] = pl->row[1], g[5] = pl->row[2], g[6] = pl->row[3];
-    __m256 t[3], u[3];
-    for (int a = 0; a < 3; a++) {
-        t[a] = pl->t[a];
+    /* the weights t read where they lie: a copy of them, which the
+     * compiler made by halves and read whole (stores not forwarded),
+     * took 4% of DVR 512^2 on one thread */
+    const __m256 *t = pl->t;
+    __m256 u[3];
+    for (int a = 0; a < 3; a++)
         u[a] = _mm256_sub_ps(_mm256_set1_ps(1), t[a]);
-    }
     GRADIENT_OF_ROWS(__m256, g, u, t, grad, diff_ps, row_ps, blend_ps);
 }
 
