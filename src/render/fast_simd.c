@@ -398,10 +398,18 @@ DVR8 static void shade8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc
     if (_mm256_movemask_ps(lit)) {
         /* 1 / sqrt: the estimate and one Newton step, y (3 - x y^2) / 2,
          * good to a few float ulps (a square root and a division: 1% of
-         * DVR 512^2 longer; the canonical images the same bytes) */
+         * DVR 512^2 longer; the canonical images the same bytes); the
+         * square root and the division where the estimate cannot serve
+         * (a length far from 1: a subnormal or infinite estimate) */
         __m256 y = _mm256_rsqrt_ps(len2);
         __m256 s = _mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(0.5f), y),
                                  _mm256_fnmadd_ps(_mm256_mul_ps(len2, y), y, _mm256_set1_ps(3)));
+        __m256 far = _mm256_andnot_ps(
+            _mm256_and_ps(_mm256_cmp_ps(len2, _mm256_set1_ps(1e-30f), _CMP_GE_OQ),
+                          _mm256_cmp_ps(len2, _mm256_set1_ps(1e30f), _CMP_LE_OQ)),
+            lit);
+        if (_mm256_movemask_ps(far))
+            s = _mm256_blendv_ps(s, _mm256_div_ps(_mm256_set1_ps(1), _mm256_sqrt_ps(len2)), far);
         for (int i = 0; i < 3; i++)
             N[i] = _mm256_and_ps(_mm256_mul_ps(N[i], s), lit);
         for (int l = 0; l < o->n_lights; l++) {
