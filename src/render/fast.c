@@ -110,7 +110,14 @@
  * scalar loads set as lanes instead of gathers, which take 14 cycles for
  * eight on AMD Zen 4 against 6 (MIP 512^2 2%, DVR under 1% faster: not
  * worth the bet on other processors); vlr_dvr8's reconstruction forced
- * inline (DVR 2.5%, MIP 4.5% slower).  The MIP bound
+ * inline (DVR 2.5%, MIP 4.5% slower); the gradient's row offsets kept
+ * with the object instead of made each call (no faster); a lone object's
+ * batches of rays run across a row of blocks, four blocks' rays at a
+ * time instead of one's (no faster); the view map's slabs cut at equal
+ * counts of units that are not empty instead of equal slices (the
+ * helper's band ended 17 us sooner at 256^2, the frame within 1%); the
+ * view map's cells of 2 at 512^2 (as fast on two threads, 1% faster on
+ * one).  The MIP bound
  * per cell above would drop 30% of the sixteen-sample runs the march
  * scans at 512^2, 38% of the scans of eight.)
  *

@@ -98,7 +98,9 @@ static struct {
 
 /* How long a thread that found no work keeps looking before it sleeps:
  * waking a sleeping thread takes some 35 us, and a DVR 256^2 frame of
- * 2 ms runs two loops, the second some 50 us after the first. */
+ * 2 ms runs two loops, the second some 50 us after the first.  (3 ms,
+ * awake from one frame of the benchmark to the next: DVR 256^2 0.7%
+ * faster, for a core spun between frames.) */
 #define SPIN_NS 100000
 
 static double mono_ns(void)
