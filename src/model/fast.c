@@ -651,18 +651,26 @@ int vlp_nofast(const char *what)
 /* The view map's units as rows of bits (vlp_fast urow): the renderer
  * finds a row's runs of units that are not empty a word at a time, where
  * reading them one by one was two thirds of making the map (DVR 256^2:
- * 0.2 ms a frame). */
+ * 0.2 ms a frame); and how many of them each slab holds (uslab), by
+ * which it shares the map's making among threads. */
 static void unit_rows(vlp_fast *f)
 {
     memcpy(f->udim, f->fine ? f->fdim : f->bdim, sizeof f->udim);
     const int *d = f->udim;
     size_t units = (size_t)d[0] * (size_t)d[1] * (size_t)d[2], words = units / 64 + 1;
-    for (int r = 0; r < 2; r++)
-        if (!(f->urow[r] = vl_calloc(words, sizeof *f->urow[r]))) {
-            vl_free(f->urow[0]);
-            f->urow[0] = NULL;
-            return;
-        }
+    f->urow[0] = vl_calloc(words, sizeof *f->urow[0]);
+    f->urow[1] = vl_calloc(words, sizeof *f->urow[1]);
+    f->uslab[0] = vl_calloc((size_t)d[0] + (size_t)d[1] + (size_t)d[2], sizeof *f->uslab[0]);
+    if (!f->urow[0] || !f->urow[1] || !f->uslab[0]) {
+        vl_free(f->urow[0]);
+        vl_free(f->urow[1]);
+        vl_free(f->uslab[0]);
+        f->urow[0] = f->urow[1] = NULL;
+        f->uslab[0] = NULL;
+        return;
+    }
+    f->uslab[1] = f->uslab[0] + d[0];
+    f->uslab[2] = f->uslab[1] + d[1];
     size_t n = 0;
     for (int k = 0; k < d[2]; k++)
         for (int j = 0; j < d[1]; j++)
@@ -673,6 +681,9 @@ static void unit_rows(vlp_fast *f)
                 size_t by = ((size_t)k * (size_t)d[0] + (size_t)i) * (size_t)d[1] + (size_t)j;
                 f->urow[0][n >> 6] |= (uint64_t)1 << (n & 63);
                 f->urow[1][by >> 6] |= (uint64_t)1 << (by & 63);
+                f->uslab[0][i]++;
+                f->uslab[1][j]++;
+                f->uslab[2][k]++;
             }
 }
 
@@ -782,6 +793,7 @@ void vlp_fast_free(vlp_fast *f)
     vl_free(f->fine);
     vl_free(f->urow[0]);
     vl_free(f->urow[1]);
+    vl_free(f->uslab[0]);
     vl_free(f->bmax);
     for (int l = 1; l < VLP_FAST_LEVELS; l++)
         vl_free(f->lleap[l]);

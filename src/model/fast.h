@@ -92,6 +92,9 @@ typedef struct vlp_fast {
      * renderer makes no map then). */
     int udim[3];
     uint64_t *urow[2];
+    uint32_t *uslab[3];             /* per axis a, how many of the units u with u[a]
+                                       = s are not empty, s < udim[a] (one array,
+                                       uslab[0]'s; NULL with urow) */
 } vlp_fast;
 
 /* VL_NOFAST (tests): "simd" leaves the fast path without its scans, SSE2

@@ -113,9 +113,7 @@
  * inline (DVR 2.5%, MIP 4.5% slower); the gradient's row offsets kept
  * with the object instead of made each call (no faster); a lone object's
  * batches of rays run across a row of blocks, four blocks' rays at a
- * time instead of one's (no faster); the view map's slabs cut at equal
- * counts of units that are not empty instead of equal slices (the
- * helper's band ended 17 us sooner at 256^2, the frame within 1%); the
+ * time instead of one's (no faster); the
  * view map's cells of 2 at 512^2 (as fast on two threads, 1% faster on
  * one).  The MIP bound
  * per cell above would drop 30% of the sixteen-sample runs the march
@@ -479,10 +477,13 @@ static uint32_t vmap_count(const vlr_vmap *vm, int u0, int u1, int v0, int v1)
     return top[u1 + 1] - top[u0] - bot[u1 + 1] + bot[u0];
 }
 
-/* The map's making, split among threads by slabs of units across m.
- * (Tried, no faster: by the map's rows, each thread projecting every
- * unit and filling its rows, interleaved 2.5% slower at 256^2; one slab;
- * two slabs a thread.) */
+/* The map's making, split among threads by slabs of units across m,
+ * each holding as many units that are not empty as the others (slabs of
+ * as many slices left the second of two bands at 256^2 running 61 us
+ * where the first ran 43, 1% of a frame; now about 50 each).  (Tried, no
+ * faster: by the map's rows, each thread projecting every unit and
+ * filling its rows, interleaved 2.5% slower at 256^2; one slab; two
+ * slabs a thread.) */
 typedef struct vmap_job {
     const vlp_fast *f;
     const vlr_vmap *vm;
@@ -518,6 +519,22 @@ static int next_run(const uint64_t *bits, size_t row, int n, int *i, int *a, int
     return 1;
 }
 
+/* The first slice of band b of `bands` along an axis whose n slices
+ * hold w[s] units each: where the units before it reach b / bands of
+ * them (n: the end of the last band). */
+static int slab_cut(const uint32_t *w, int n, int b, int bands)
+{
+    if (b >= bands)
+        return n;
+    long long all = 0, before = 0;
+    for (int s = 0; s < n; s++)
+        all += w[s];
+    int s = 0;
+    for (; s < n && before * bands < all * b; s++)
+        before += w[s];
+    return s;
+}
+
 /* Band b (any thread): its slab's units into its own arrays (vm->lo and
  * vm->hi hold one set a band).  Each run of full units along axis r (x,
  * or y when m is x: the axes the rows of bits run along) is one box: r is
@@ -536,9 +553,8 @@ static void vmap_band(void *ctx, int band)
         ml[i] = INFINITY;
         mh[i] = -INFINITY;
     }
-    /* the slab's ends in long long: dim[m] times the band may pass an int */
-    int from = (int)((long long)dim[m] * band / j->bands);
-    int to = (int)((long long)dim[m] * (band + 1) / j->bands);
+    int from = slab_cut(f->uslab[m], dim[m], band, j->bands);
+    int to = slab_cut(f->uslab[m], dim[m], band + 1, j->bands);
     for (u[m] = from; u[m] < to; u[m]++)
         for (u[O] = 0; u[O] < dim[O]; u[O]++) {
             /* the row through (u[1 - R], u[2]) */
