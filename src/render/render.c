@@ -388,7 +388,11 @@ static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
                   (size_t)ij.rect.y0 * row, row, rows_run, px, &ij};
     vlenum e = vlt_share(&w, why);
     /* only the parent writes (API.md vlIsParent); a lost slave (ERR_PVM)
-     * left a complete image, which is written too */
+     * left a complete image, which is written too.  (Tried: an 8-bit PPM
+     * written as its rows were done, 64 KB at a time by the worker that
+     * finished a tile, while the others rendered: DVR 256^2 on two
+     * threads 3% slower, the rows' counts and the lock the workers shared
+     * costing more than the write it took out of the serial end.) */
     if ((e == ERR_OK || e == ERR_PVM) && vlt_is_parent()) {
         vlenum we = ij.pfm ? vli_pfm_write(s->image, s->w, s->h, (const float *)px, why)
                            : vli_image_write(s->image, s->w, s->h, ij.channels, ij.bits, px, why);
