@@ -35,13 +35,16 @@
 
 #include "render/trace.h"
 
-/* 64 x 4 pixels: a tile's row is whole cache lines (three of 8-bit RGB,
+/* 64 x 16 pixels: a tile's row is whole cache lines (three of 8-bit RGB,
  * four of RGBA, ...) where the image's rows are (render.c aligns the
  * image; its rows start on lines when a row is whole lines, as at 512
  * pixels), so two workers write no line both; else only the lines at
- * a tile row's ends are shared.  A tile's rays still lie close together. */
+ * a tile row's ends are shared.  A tile's rays still lie close together.
+ * (64 x 4, as was: on two threads DVR 256^2 2.3% and 512^2 1.8% slower,
+ * on one as fast; 64 x 32: 256^2 slower again, its 32 tiles too few to
+ * share evenly.) */
 #define VLR_TILE_W 64
-#define VLR_TILE_H 4
+#define VLR_TILE_H 16
 #define VLR_BAR 30
 
 typedef struct queue {

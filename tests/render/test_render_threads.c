@@ -29,7 +29,7 @@ static char *render(const char *threads, size_t *n)
     vlInit();
     vlScene();
     vluCamera(0, 10, -120, 0, 0, 0);
-    /* tiles of 64 x 4 (tiles.c): whole and cut ones along both axes */
+    /* tiles of 64 x 16 (tiles.c): whole and cut ones along both axes */
     vlImage((vlstring)out, 150.0 / 45, 150, 45);
     vlSuperSample(2);
     vlBackground(0.1, 0.1, 0.2);
