@@ -44,14 +44,22 @@
 
 int vl_thread_count(void)
 {
+    /* the online cores, asked once: glibc reads them from /sys each time
+     * (three system calls; a frame asks four times) */
+    static atomic_int cores;
     const char *e = getenv("VL_THREADS");
     if (e && *e) {
         int n = atoi(e);
         if (n >= 1)
             return n > VL_MAX_THREADS ? VL_MAX_THREADS : n;
     }
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n < 1 ? 1 : n > VL_MAX_THREADS ? VL_MAX_THREADS : (int)n;
+    int c = atomic_load_explicit(&cores, memory_order_relaxed);
+    if (!c) {
+        long n = sysconf(_SC_NPROCESSORS_ONLN);
+        c = n < 1 ? 1 : n > VL_MAX_THREADS ? VL_MAX_THREADS : (int)n;
+        atomic_store_explicit(&cores, c, memory_order_relaxed);
+    }
+    return c;
 }
 
 typedef struct loop {
