@@ -29,7 +29,8 @@
 #include <float.h>
 #include <math.h>
 
-#include "render/trace.h"
+#include "model/fast.h"
+#include "render/fast.h"
 
 /* Normalise v, also when its squared length over- or underflows; 0 (v
  * unchanged) when it has no direction: zero, or not finite. */
@@ -75,6 +76,7 @@ void vlr_camera_init(vlr_cam *cam, const vls_scene *s, const vlr_obj *objs, int 
     if (!ok)                                     /* no frame: every ray empty */
         vl_v3_set(cam->d, NAN, NAN, NAN);
     cam->unit = is_unit(cam->d);
+    cam->four = cam->ortho && cam->unit && vlr_simd_ok() && !vlp_nofast("simd");
     if (cam->ortho)
         vl_v3_copy(cam->centre, k->lookat);
     else

@@ -569,8 +569,6 @@ WAY4 static __m256d affine4(const double m[4], const __m256d p[3])
 WAY4 unsigned vlr_camera_ray4(const vlr_cam *cam, const double px[4], const double py[4],
                               vlr_ray r[4])
 {
-    if (!cam->ortho || !cam->unit)
-        return 15;
     __m256d half = _mm256_set1_pd(0.5), sign = _mm256_set1_pd(-0.0);
     __m256d A = _mm256_mul_pd(
         _mm256_sub_pd(_mm256_div_pd(_mm256_loadu_pd(px), _mm256_set1_pd(cam->w)), half),

@@ -68,6 +68,7 @@ typedef struct vlr_cam {
     int w, h;                  /* image size */
     double sc[3], sr;          /* sphere bounding every object (orthographic start) */
     int unit;                  /* d is a unit vector: an orthographic view's rays take it */
+    int four;                  /* orthographic, unit and AVX2: vlr_camera_ray4 runs */
 } vlr_cam;
 
 typedef struct vlr_ctx {
@@ -140,10 +141,10 @@ void vlr_camera_init(vlr_cam *cam, const vls_scene *s, const vlr_obj *objs, int 
 /* The primary ray through image point (px, py), pixel units from the top
  * left corner of the image (pixel (i,j)'s centre is (i + .5, j + .5)). */
 void vlr_camera_ray(const vlr_cam *cam, double px, double py, vlr_ray *r);
-/* The rays of an orthographic camera through four image points at once,
- * lane by lane with vlr_camera_ray's operations in its order (AVX2:
+/* The rays of a camera with `four` set through four image points at
+ * once, lane by lane with vlr_camera_ray's operations in its order (AVX2:
  * fast_simd.c), so the same bits; the lanes left to vlr_camera_ray (an
- * origin that is not finite; all, without AVX2) are the result's bits. */
+ * origin that is not finite) are the result's bits. */
 unsigned vlr_camera_ray4(const vlr_cam *cam, const double px[4], const double py[4], vlr_ray r[4]);
 /* The window point p of image point (px, py): where the ray through it
  * crosses the view window (an orthographic view's rays are p + t d). */

@@ -307,6 +307,7 @@ static void way_check(const vlr_ctx *c, const vlr_obj *ob)
                 py[l] = (j + 0.5) / 4;
                 vlr_camera_ray(&c->cam, px[l], py[l], &r[l]);
             }
+            assert_true(c->cam.four);
             unsigned cam_rest = vlr_camera_ray4(&c->cam, px, py, r4);
             for (int l = 0; l < 4; l++)
                 if (!(cam_rest >> l & 1) && memcmp(&r[l], &r4[l], sizeof r[l]))
