@@ -26,7 +26,7 @@
  * their values and opacities (the transfer function's pieces), their
  * weights front to back (a prefix product of the transparencies), and
  * the colours of those in inner cells from the same twelve gathers eight
- * lanes wide (four of them its values' own: fused multiply-adds allowed,
+ * lanes wide, four of them its values' own (fused multiply-adds allowed:
  * its results are held to 1/255, not to the doubles' bits).
  * vlr_scan_max gives a MIP ray's first sample of the greatest float
  * value.  vlr_walk_clear and vlr_solo_way4 place samples and make rays'
