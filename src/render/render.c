@@ -191,10 +191,12 @@ static unsigned char *at(const image_job *j, int x, int y)
 /* The tile in blocks of VLR_BLOCK x VLR_BLOCK pixels, each asked first
  * whether all its rays miss (orthographic views): most of an image is
  * often empty space around the objects.  (Blocks of 2: DVR 256^2 3%
- * slower; of 8: no faster.  Asking each ray of a block that is not empty
- * too, before its camera ray: no faster, its test costing what the 7% of
- * rays it turns away save.) */
-#define VLR_BLOCK 4
+ * slower; of 4, since rays go sixteen at a time and tiles are 64 x 16:
+ * DVR 256^2 on two threads 1.5% slower, 512^2 1%, on one as fast.
+ * Asking each ray of a block that is not empty too, before its camera
+ * ray: no faster, its test costing what the 7% of rays it turns away
+ * save.) */
+#define VLR_BLOCK 8
 
 /* A pixel's sums over its rays so far: colour over the background, and
  * coverage. */
@@ -231,7 +233,8 @@ static void miss_pixel(const image_job *j, unsigned char *out)
     put(j, &p, out);
 }
 
-/* Rays traced at a time: a block's at one a pixel.  The fast path makes
+/* Rays traced at a time (a quarter of a block's at one a pixel; a
+ * block's 64 at a time, as fast).  The fast path makes
  * their ways through its object ahead of their marches (vlr_fast_solo),
  * and the camera's rays of a batch, made first (four at once where the
  * view is orthographic), do not wait for one another. */
