@@ -396,7 +396,9 @@ static vlenum render_image(const vlr_ctx *c, char why[VLI_WHY])
      * written as its rows were done, 64 KB at a time by the worker that
      * finished a tile, while the others rendered: DVR 256^2 on two
      * threads 3% slower, the rows' counts and the lock the workers shared
-     * costing more than the write it took out of the serial end.) */
+     * costing more than the write it took out of the serial end; and the
+     * file begun before the render, a worker left without a tile at the
+     * end writing the rows done, 176 to 240 of 256: no faster.) */
     if ((e == ERR_OK || e == ERR_PVM) && vlt_is_parent()) {
         vlenum we = ij.pfm ? vli_pfm_write(s->image, s->w, s->h, (const float *)px, why)
                            : vli_image_write(s->image, s->w, s->h, ij.channels, ij.bits, px, why);
