@@ -520,15 +520,13 @@ static int next_run(const uint64_t *bits, size_t row, int n, int *i, int *a, int
 }
 
 /* The first slice of band b of `bands` along an axis whose n slices
- * hold w[s] units each: where the units before it reach b / bands of
- * them (n: the end of the last band). */
-static int slab_cut(const uint32_t *w, int n, int b, int bands)
+ * hold w[s] units each, `all` in all: where the units before it reach b /
+ * bands of them (n: the end of the last band). */
+static int slab_cut(const uint32_t *w, int n, long long all, int b, int bands)
 {
     if (b >= bands)
         return n;
-    long long all = 0, before = 0;
-    for (int s = 0; s < n; s++)
-        all += w[s];
+    long long before = 0;
     int s = 0;
     for (; s < n && before * bands < all * b; s++)
         before += w[s];
@@ -553,8 +551,9 @@ static void vmap_band(void *ctx, int band)
         ml[i] = INFINITY;
         mh[i] = -INFINITY;
     }
-    int from = slab_cut(f->uslab[m], dim[m], band, j->bands);
-    int to = slab_cut(f->uslab[m], dim[m], band + 1, j->bands);
+    long long all = (long long)(f->fine ? f->n_fine : f->n_blocks);   /* the units not empty */
+    int from = slab_cut(f->uslab[m], dim[m], all, band, j->bands);
+    int to = slab_cut(f->uslab[m], dim[m], all, band + 1, j->bands);
     for (u[m] = from; u[m] < to; u[m]++)
         for (u[O] = 0; u[O] < dim[O]; u[O]++) {
             /* the row through (u[1 - R], u[2]) */
@@ -617,7 +616,8 @@ void vlr_fast_view(const vlr_ctx *c, vlr_obj *ob)
     ray_step(ob, ob->view.d, fa->view_xd);
     for (int a = 0; a < 3; a++)
         fa->view_inv[a] = 1 / fa->view_xd[a];
-    fa->way4 = fa->simd && vlr_simd_ok();
+    const double *vd = ob->view.d;   /* a direction clip_dir takes (finite, not 0) */
+    fa->way4 = fa->simd && vlr_simd_ok() && vl_v3_finite(vd) && (vd[0] != 0 || vd[1] != 0 || vd[2] != 0);
     if (vlp_nofast("map"))
         return;
     const vlp_fast *f = fa->pf;
@@ -821,6 +821,13 @@ static int fray_narrow(const vlr_obj *ob, const vlr_ray *r, fray *fr, long *k)
     if (c < 0)
         return c == -2;
     return vlr_vmap_narrow(vm, (size_t)c, fr, k);
+}
+
+/* Ray r's line through the object in [t0, t1] (fray_init), narrowed by
+ * the view map (fray_narrow): 0 when it has no samples. */
+static int fray_make(fray *fr, long *k, const vlr_obj *ob, const vlr_ray *r, double t0, double t1)
+{
+    return fray_init(fr, ob, r, t0, t1) && fray_narrow(ob, r, fr, k);
 }
 
 /* Coordinate x clamped to the voxels of axis a. */
@@ -1485,7 +1492,7 @@ void vlr_fast_dvr(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double 
 {
     fray fr;
     long k;
-    if (fray_init(&fr, ob, r, t0, t1) && fray_narrow(ob, r, &fr, &k))
+    if (fray_make(&fr, &k, ob, r, t0, t1))
         dvr_march(c, ob, r, &fr, k, t0, shadow, rgb, a);
 }
 
@@ -1691,8 +1698,7 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
 {
     fray fr;
     long k;
-    return fray_init(&fr, ob, r, t0, t1) && fray_narrow(ob, r, &fr, &k) &&
-           mip_march(c, ob, &fr, k, t0, pick, best, tbest, col);
+    return fray_make(&fr, &k, ob, r, t0, t1) && mip_march(c, ob, &fr, k, t0, pick, best, tbest, col);
 }
 
 /* ---- primary rays of a lone object ------------------------------------------ */
@@ -1700,8 +1706,7 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
 void vlr_solo_way(const vlr_obj *ob, const vlr_ray *r, vlr_sray *s)
 {
     double t1;
-    s->live = vlr_clip_obj(ob, r, &s->t0, &t1, NULL, NULL) && fray_init(&s->fr, ob, r, s->t0, t1) &&
-              fray_narrow(ob, r, &s->fr, &s->k);
+    s->live = vlr_clip_obj(ob, r, &s->t0, &t1, NULL, NULL) && fray_make(&s->fr, &s->k, ob, r, s->t0, t1);
 }
 
 /* The ways of rays r[0 .. n-1] (n <= 4) into s: four of the view at once
@@ -1748,10 +1753,7 @@ void vlr_fast_solo(vlr_worker *w, const vlr_ray *r, int n, float rgb[][3], float
                 dvr_march(c, ob, &r[i], &q->fr, q->k, q->t0, 0, rgb[i], &a[i]);
             } else if (mip_march(c, ob, &q->fr, q->k, q->t0, &w->pick[ob->index], &best, &tbest,
                                  col)) {
-                float alpha = (float)vlr_opacity(best);   /* over a ray with nothing yet */
-                for (int k = 0; k < 3; k++)
-                    rgb[i][k] += alpha * col[k];
-                a[i] += alpha;
+                vlr_over(rgb[i], &a[i], col, (float)vlr_opacity(best));
             }
         }
     }

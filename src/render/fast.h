@@ -56,11 +56,11 @@ typedef struct vlr_sray {
 
 /* Ray r's way through object ob: its clip, line and view map (fast.c). */
 void vlr_solo_way(const vlr_obj *ob, const vlr_ray *r, vlr_sray *s);
-/* The ways of four rays of ob's view (vlr_view_ray) at once, lane by
- * lane with vlr_solo_way's operations in its order (AVX2), so the same
- * bits; a lane the common case does not cover (an origin that is not
- * finite, a count of samples its first guess does not give, a line the
- * map cannot place) is left out: bit i of the result, for vlr_solo_way. */
+/* The ways of four rays of ob's view (vlr_view_ray; ob->fast->way4 set)
+ * at once, lane by lane with vlr_solo_way's operations in its order
+ * (AVX2), so the same bits; a lane the common case does not cover (an
+ * origin that is not finite, a count of samples its first guess does not
+ * give) is left out: bit i of the result, for vlr_solo_way. */
 unsigned vlr_solo_way4(const vlr_obj *ob, const vlr_ray r[4], vlr_sray s[4]);
 
 /* The float form of a ray and its object for a scan. */
@@ -194,7 +194,9 @@ typedef struct vlr_fast {
     vlr_f8 f8;
     vlr_f8ray view8;              /* the view's rays' shading terms in float */
     vlr_vmap *vmap;               /* NULL: no orthographic view, or no memory for it */
-    int way4;                     /* the view's rays' ways four at a time (vlr_solo_way4) */
+    int way4;                     /* the view's rays' ways four at a time (vlr_solo_way4):
+                                     AVX2, VL_NOFAST not simd, the view's direction one
+                                     clip_dir takes */
     fshade view;                  /* an orthographic view's rays (ob->view set): their */
     double view_xd[3], view_inv[3];   /* shading terms, sample step and its inverse,
                                          made once a frame */

@@ -604,6 +604,14 @@ WAY4 unsigned vlr_camera_ray4(const vlr_cam *cam, const double px[4], const doub
     return ~(unsigned)_mm256_movemask_pd(ok) & 15;
 }
 
+/* fast.c's vmap_uv for one grid axis: (x - r xm - origin) / h, in its
+ * order (the view's rays' first samples x, xm their x[m]) */
+WAY4 static __m256d grid4(__m256d x, double r, __m256d xm, double origin, double inv_h)
+{
+    __m256d u = _mm256_sub_pd(x, _mm256_mul_pd(_mm256_set1_pd(r), xm));
+    return _mm256_mul_pd(_mm256_sub_pd(u, _mm256_set1_pd(origin)), _mm256_set1_pd(inv_h));
+}
+
 /* clip.c's clip_dir, fast.c's fray_init and fray_narrow, four lanes at a
  * time (the direction, the view's, is every lane's) */
 WAY4 unsigned vlr_solo_way4(const vlr_obj *ob, const vlr_ray r[4], vlr_sray s[4])
@@ -612,16 +620,13 @@ WAY4 unsigned vlr_solo_way4(const vlr_obj *ob, const vlr_ray r[4], vlr_sray s[4]
     const vlr_dir *v = &ob->view;
     const vlr_fast *fa = ob->fast;
     const vlr_vmap *vm = fa->vmap;
-    if (!vl_v3_finite(v->d) || (v->d[0] == 0 && v->d[1] == 0 && v->d[2] == 0))
-        return 15;
     __m256d zero = _mm256_setzero_pd(), inf = _mm256_set1_pd(INFINITY), sign = _mm256_set1_pd(-0.0);
-    __m256d O[3], OO[3], P[3], X[3];
-    __m256d live = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+    __m256d O[3], OO[3], P[3], X[3], all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), live = all;
     for (int i = 0; i < 3; i++) {
         O[i] = _mm256_setr_pd(r[0].o[i], r[1].o[i], r[2].o[i], r[3].o[i]);
         live = _mm256_and_pd(live, _mm256_cmp_pd(_mm256_andnot_pd(sign, O[i]), inf, _CMP_LT_OQ));
     }
-    __m256d rest = _mm256_xor_pd(live, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)));
+    __m256d rest = _mm256_xor_pd(live, all);
     /* the world box, then the region in object space */
     __m256d tmax = _mm256_setr_pd(r[0].tmax, r[1].tmax, r[2].tmax, r[3].tmax), a = zero, b = tmax;
     for (int k = 0; k < 3; k++)
@@ -660,18 +665,13 @@ WAY4 unsigned vlr_solo_way4(const vlr_obj *ob, const vlr_ray r[4], vlr_sray s[4]
     /* the map's (u, v): a lane that is not a number keeps all its samples */
     __m256d U = zero, V = zero, placed = zero;
     if (vm) {
-        __m256d xm = X[vm->m];
-        U = _mm256_mul_pd(_mm256_sub_pd(_mm256_sub_pd(X[vm->a], _mm256_mul_pd(_mm256_set1_pd(vm->ra), xm)),
-                                        _mm256_set1_pd(vm->u0)),
-                          _mm256_set1_pd(vm->inv_h));
-        V = _mm256_mul_pd(_mm256_sub_pd(_mm256_sub_pd(X[vm->b], _mm256_mul_pd(_mm256_set1_pd(vm->rb), xm)),
-                                        _mm256_set1_pd(vm->v0)),
-                          _mm256_set1_pd(vm->inv_h));
+        U = grid4(X[vm->a], vm->ra, X[vm->m], vm->u0, vm->inv_h);
+        V = grid4(X[vm->b], vm->rb, X[vm->m], vm->v0, vm->inv_h);
         placed = _mm256_cmp_pd(U, V, _CMP_ORD_Q);
         __m256d on = _mm256_and_pd(
             _mm256_and_pd(_mm256_cmp_pd(U, zero, _CMP_GE_OQ), _mm256_cmp_pd(U, _mm256_set1_pd(vm->gu), _CMP_LT_OQ)),
             _mm256_and_pd(_mm256_cmp_pd(V, zero, _CMP_GE_OQ), _mm256_cmp_pd(V, _mm256_set1_pd(vm->gv), _CMP_LT_OQ)));
-        live = _mm256_and_pd(live, _mm256_or_pd(on, _mm256_xor_pd(placed, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)))));
+        live = _mm256_andnot_pd(_mm256_andnot_pd(on, placed), live);   /* placed off the grid: no unit */
     }
     double t0[4], n[4], x[3][4], u[4], w[4];
     _mm256_storeu_pd(t0, a);

@@ -249,8 +249,8 @@ static void trace_batch(const image_job *j, vlr_worker *w, const double *px, con
     vlr_ray r[VLR_RAYS];
     float rgb[VLR_RAYS][3], a[VLR_RAYS];
     for (int i = 0; i < n; i += 4) {
-        unsigned rest = n - i < 4 || !cam->four ? (1u << (n - i < 4 ? n - i : 4)) - 1
-                                                : vlr_camera_ray4(cam, &px[i], &py[i], &r[i]);
+        int m = n - i < 4 ? n - i : 4;
+        unsigned rest = m == 4 && cam->four ? vlr_camera_ray4(cam, &px[i], &py[i], &r[i]) : (1u << m) - 1;
         for (; rest; rest &= rest - 1) {
             int k = i + __builtin_ctz(rest);
             vlr_camera_ray(cam, px[k], py[k], &r[k]);

@@ -129,15 +129,7 @@ void vlr_worker_free(vlr_worker *w)
 
 /* ---- compositing ------------------------------------------------------------ */
 
-static void over(float rgb[3], float *a, const float c[3], float alpha)
-{
-    float k = (1 - *a) * alpha;
-    for (int i = 0; i < 3; i++)
-        rgb[i] += k * c[i];
-    *a += k;
-}
-
-static void composite(path *p, const float c[3], float alpha) { over(p->rgb, &p->a, c, alpha); }
+static void composite(path *p, const float c[3], float alpha) { vlr_over(p->rgb, &p->a, c, alpha); }
 
 static void absorb(path *p, float alpha) { p->a += (1 - p->a) * alpha; }
 

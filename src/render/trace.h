@@ -214,6 +214,16 @@ int vlr_fast_mip(const vlr_ctx *c, const vlr_obj *ob, const vlr_ray *r, double t
  * DVR or MIP object (c->solo), as vlr_trace would composite them. */
 void vlr_fast_solo(vlr_worker *w, const vlr_ray *r, int n, float rgb[][3], float *a);
 
+/* Composite colour c of opacity alpha under a ray's rgb and *a so far
+ * (front to back). */
+static inline void vlr_over(float rgb[3], float *a, const float c[3], float alpha)
+{
+    float k = (1 - *a) * alpha;
+    for (int i = 0; i < 3; i++)
+        rgb[i] += k * c[i];
+    *a += k;
+}
+
 /* ---- shading (shade.c) -------------------------------------------------------- */
 
 /* The terms of API.md semantics 6 that shade.c and the fast path share. */
