@@ -758,7 +758,7 @@ static void walk_check(const vlp_fast *f, const int n[3])
             for (int a = 0; a < 3; a++)
                 x[a] = fr.xs[a] + (double)want * fr.xd[a];
             size_t cell = cell_of(n, x);
-            if (!(f->clear[cell >> 3] >> (cell & 7) & 1))
+            if (!vlp_cell_clear(f, cell))
                 break;
         }
         want = want < fr.n ? want : fr.n;   /* fr.n when k0 is past the end */
