@@ -508,6 +508,27 @@ static void copy_slab(void *ctx, int k)
             f->f32[n + (size_t)j * X + (size_t)i] = (float)(vld_voxel(d, i, j, k) - f->base);
 }
 
+/* Slab k of the cells' maxima (any thread): per row, the greatest of the
+ * four rows (j or j + 1, k or k + 1) at each voxel, then of it and the
+ * next voxel's. */
+static void cellmax_slab(void *ctx, int k)
+{
+    vlp_fast *f = ctx;
+    size_t X = (size_t)f->dim[0], Y = (size_t)f->dim[1];
+    size_t dz = k + 1 < f->dim[2] ? X * Y : 0;
+    for (size_t j = 0; j < Y; j++) {
+        size_t n = X * (j + Y * (size_t)k), dy = j + 1 < Y ? X : 0;
+        const uint8_t *r0 = f->u8 + n, *r1 = r0 + dy, *r2 = r0 + dz, *r3 = r2 + dy;
+        uint8_t *m = f->cellmax + n;
+        for (size_t i = 0; i < X; i++) {
+            uint8_t a = r0[i] > r1[i] ? r0[i] : r1[i], b = r2[i] > r3[i] ? r2[i] : r3[i];
+            m[i] = a > b ? a : b;
+        }
+        for (size_t i = 0; i + 1 < X; i++)   /* m[i + 1] still the rows' own */
+            m[i] = m[i] > m[i + 1] ? m[i] : m[i + 1];
+    }
+}
+
 /* Raw voxel n of the channel as the renderer reads it. */
 static double stored(const vlp_fast *f, int i, int j, int k)
 {
@@ -758,6 +779,15 @@ vlp_fast *vlp_fast_build(const vls_object *o)
     }
     opacity_gaps(f);
     f->rises = f->mono && rises(f);
+    if (o->set.render_type == VL_MIP && f->u8 && !f->nn && f->rises && f->vb > 0) {
+        /* the float MIP's bound per sample (render/fast.c mip_cells) */
+        if (!(f->cellmax = vl_malloc(voxels + VLP_FAST_PAD))) {
+            vlp_fast_free(f);
+            return NULL;
+        }
+        memset(f->cellmax + voxels, 0, VLP_FAST_PAD);
+        vl_parallel_for(s->dim[2], vl_thread_count(), cellmax_slab, f);
+    }
     gap_ends(f);
     if (f->n_gap >= 0 && o->set.render_type == VL_DVR) {   /* the DVR loop reads them */
         size_t cells = (size_t)f->cdim[0] * (size_t)f->cdim[1] * (size_t)f->cdim[2], units = 1;
@@ -788,6 +818,7 @@ void vlp_fast_free(vlp_fast *f)
     if (!f)
         return;
     vl_free(f->u8_own);
+    vl_free(f->cellmax);
     vl_free(f->f32);
     vl_free(f->clear);
     vl_free(f->fine);

@@ -76,6 +76,11 @@ typedef struct vlp_fast {
     int rises;                      /* mono, and no two of the data's values with an
                                        opacity > 0 have the same one (model/fast.c) */
     int cdim[3];                    /* cells per axis (n - 1; 1 when n = 1) */
+    uint8_t *cellmax;               /* MIP on uint8 data whose opacity rises (vb > 0): per
+                                       cell (at its first voxel's index, x fastest) the
+                                       greatest of its eight voxels, the last voxel of an
+                                       axis its own upper neighbour; VLP_FAST_PAD bytes
+                                       after; else NULL */
     uint8_t *clear;                 /* bit per cell (x fastest): no sample in the cell is
                                        visible, its voxels' values all lying in a gap;
                                        NULL when n_gap is -1 */

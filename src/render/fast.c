@@ -298,6 +298,32 @@ static int dvr8_setup(const vlr_ctx *c, const vlr_obj *ob, vlr_fast *fa)
     return 1;
 }
 
+/* The float MIP's bounds by the cells' maxima, when the object has them:
+ * ub[i] bounds from above the float value of a sample in a cell whose
+ * greatest voxel is i (the exact value is at most va + vb i, as vb > 0
+ * and trilinear weights lie in [0, 1]; the float one errs by delta), and
+ * tvis the greatest maximum below which no sample is visible (the opacity
+ * is <= 0 up to vstart). */
+static void mip_cells_setup(vlr_fast *fa)
+{
+    const vlp_fast *pf = fa->pf;
+    vlr_scan *sc = &fa->scan;
+    sc->cm = NULL;
+    if (!fa->mip8 || !pf->cellmax)
+        return;
+    sc->cm = pf->cellmax;
+    sc->ub = fa->ub;
+    sc->ivb = (float)(1 / pf->vb);
+    sc->tvis = -1;
+    for (int i = 0; i < 256; i++) {
+        double b = pf->va + pf->vb * i + fa->delta;
+        float fb = (float)b;
+        fa->ub[i] = fb < b ? nextafterf(fb, INFINITY) : fb;
+        if (fa->ub[i] <= fa->vstart)
+            sc->tvis = i;
+    }
+}
+
 void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
 {
     const vls_object *o = ob->o;
@@ -348,6 +374,7 @@ void vlr_fast_setup(const vlr_ctx *c, vlr_obj *ob)
     fa->mip8 = ob->type == VL_MIP && fa->simd_mip && pf->rises;
     for (int i = 0; i <= 4; i++)
         fa->mip8 &= float_ok(fa, i);
+    mip_cells_setup(fa);
     ob->fast = fa;
 }
 
@@ -1519,10 +1546,11 @@ static double mip8_bound(const vlr_fast *fa, float fv)
 }
 
 /* MIP picks in float from sample k, the seed's (at ts steps from t0, as
- * for the scan below) first: VLR_MIP_RUN samples a call, each run
- * starting past the blocks its first sample lies in whose bound cannot
- * beat the maximum (the level leap tables), as the walk would skip them;
- * no block walk.  The pick's value is its float value. */
+ * for the scan below) first.  With the cells' maxima, by vlr_mip_cells;
+ * else VLR_MIP_RUN samples a call, each run starting past the blocks its
+ * first sample lies in whose bound cannot beat the maximum (the level
+ * leap tables), as the walk would skip them; no block walk.  The pick's
+ * value is its float value. */
 static void mip8_march(const vlr_fast *fa, const fray *fr, long k, double ts, fmip *m)
 {
     const vlp_fast *f = fa->pf;
@@ -1530,9 +1558,13 @@ static void mip8_march(const vlr_fast *fa, const fray *fr, long k, double ts, fm
     int level = 0;   /* as the walk's */
     scan_ray(fa, fr, &sc);
     double ks = floor(ts);
+    int seeded = ks >= (double)k && ks < (double)fr->n;
     float v;
-    if (ks >= (double)k && ks < (double)fr->n && vlr_scan_max(&sc, (long)ks, 1, -INFINITY, &v) == 0 &&
-        opacity_at(f, v) > 0) {
+    if (sc.cm) {
+        m->ktop = vlr_mip_cells(&sc, k, fr->n, seeded ? (long)ks : -1, &m->fv);
+        k = fr->n;
+    } else if (seeded && vlr_scan_max(&sc, (long)ks, 1, -INFINITY, &v) == 0 &&
+               opacity_at(f, v) > 0) {
         /* the pick so far; the scan gives the seed's sample this float
          * value again, so from just below it the seed, or an earlier
          * sample as high, is found as the pick */

@@ -74,6 +74,10 @@ typedef struct vlr_scan {
     const float *f32;
     float va, vb;                 /* v = va + vb * stored */
     int rises;                    /* model/fast.h: a lower value is never a tie */
+    const uint8_t *cm;            /* the float MIP's cells' maxima (vlp_fast cellmax) and */
+    const float *ub;              /* its bounds (vlr_fast ub); cm NULL: none */
+    float ivb;                    /* 1 / vb */
+    int tvis;                     /* cells of a maximum <= tvis hold no visible sample */
 } vlr_scan;
 
 /* Where rays parallel to an orthographic view may find visible samples
@@ -188,6 +192,8 @@ typedef struct vlr_fast {
     double glo, ghi;              /* DVR: the opacity is <= 0 for glo <= v <= ghi (the
                                      first transparent gap; glo > ghi: none) */
     vlr_scan scan;                /* the scan's object part (the ray part per ray) */
+    float ub[256];                /* scan.ub: >= the float value of any sample of a cell
+                                     whose greatest voxel is i */
     int shade4;                   /* DVR samples are shaded four at once: vlr_shade4 */
     int dvr8;                     /* DVR in float, eight samples at once: vlr_dvr8 */
     int mip8;                     /* MIP picks in float: vlr_scan_max */
@@ -218,6 +224,13 @@ unsigned vlr_scan8_min(const vlr_scan *sc, long k, int valid, float min, float d
  * float: the first of those of the greatest value, when that value is
  * above `above` (its offset from k; the value in *vmax), else -1. */
 int vlr_scan_max(const vlr_scan *sc, long k, int valid, float above, float *vmax);
+
+/* The float MIP's pick among samples k .. n - 1 by the cells' maxima
+ * (sc->cm set): the first sample of the greatest float value (its index,
+ * its value in *fv), or -1 when no sample is visible.  Seed (-1: none),
+ * a sample as high as a nearby ray's pick, is evaluated first, so that
+ * the groups of eight whose cells cannot beat it are never evaluated. */
+long vlr_mip_cells(const vlr_scan *sc, long k, long n, long seed, float *fv);
 
 /* Of the `valid` DVR samples k .. k + valid - 1: bit j clear when sample
  * k + j's float value lies in (lo, hi), so that its value lies in the

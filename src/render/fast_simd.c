@@ -34,6 +34,7 @@
  * same bits (tests/perf checks both lane by lane).
  */
 #include <math.h>
+#include <string.h>
 
 #include "render/fast.h"
 
@@ -137,16 +138,30 @@ __attribute__((target("avx2,fma"))) static __m256 up(__m256 x, int s, float fill
                             _mm256_castsi256_ps(_mm256_cmpgt_epi32(n, lane)));
 }
 
-/* The values of samples k .. k + 7, placed at pl (back: trilinear8's). */
-__attribute__((target("avx2,fma"))) static inline __attribute__((always_inline)) __m256
-values_placed(const vlr_scan *sc, long k, place8 *pl, int back)
+/* Samples k .. k + 7 placed at pl (sample k at xs + k xd). */
+__attribute__((target("avx2,fma"))) static inline __attribute__((always_inline)) void
+place_samples(const vlr_scan *sc, long k, place8 *pl)
 {
     __m256 kv = _mm256_add_ps(_mm256_set1_ps((float)k), _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7));
     __m256 p[3];
     for (int a = 0; a < 3; a++)
         p[a] = _mm256_fmadd_ps(kv, _mm256_set1_ps(sc->xd[a]), _mm256_set1_ps(sc->xs[a]));
     place8_at(sc, p, pl);
+}
+
+/* The values of the eight samples placed at pl (back: trilinear8's). */
+__attribute__((target("avx2,fma"))) static inline __attribute__((always_inline)) __m256
+placed_values(const vlr_scan *sc, place8 *pl, int back)
+{
     return _mm256_fmadd_ps(trilinear8(sc, pl, back), _mm256_set1_ps(sc->vb), _mm256_set1_ps(sc->va));
+}
+
+/* The values of samples k .. k + 7, placed at pl (back: trilinear8's). */
+__attribute__((target("avx2,fma"))) static inline __attribute__((always_inline)) __m256
+values_placed(const vlr_scan *sc, long k, place8 *pl, int back)
+{
+    place_samples(sc, k, pl);
+    return placed_values(sc, pl, back);
 }
 
 /* The DVR's, its rows kept for the gradient; out of line (inlined into
@@ -171,13 +186,20 @@ __attribute__((target("avx2,fma"))) static __m256 live8(int valid)
     return _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(valid), lane));
 }
 
-/* Samples k .. k + 7 of which `valid` are the ray's: a NaN value gives
- * opacity 0, never picked, and is -inf, as are lanes past the ray's end. */
-__attribute__((target("avx2,fma"))) static __m256 values_live(const vlr_scan *sc, long k, int valid)
+/* Values v of eight samples of which `valid` are the ray's: a NaN value
+ * gives opacity 0, never picked, and is -inf, as are lanes past the
+ * ray's end. */
+__attribute__((target("avx2,fma"))) static __m256 live_only(__m256 v, int valid)
 {
-    __m256 v = values(sc, k), ninf = _mm256_set1_ps(-INFINITY);
+    __m256 ninf = _mm256_set1_ps(-INFINITY);
     v = _mm256_blendv_ps(v, ninf, _mm256_cmp_ps(v, v, _CMP_UNORD_Q));
     return _mm256_blendv_ps(ninf, v, live8(valid));
+}
+
+/* Samples k .. k + 7 of which `valid` are the ray's, as live_only. */
+__attribute__((target("avx2,fma"))) static __m256 values_live(const vlr_scan *sc, long k, int valid)
+{
+    return live_only(values(sc, k), valid);
 }
 
 /* The greatest of the eight, in every lane. */
@@ -230,6 +252,106 @@ __attribute__((target("avx2,fma"))) int vlr_scan_max(const vlr_scan *sc, long k,
             return 8 * c + __builtin_ctz(eq);
     }
 }
+
+/* ---- the float MIP by the cells' maxima ------------------------------------ */
+
+/* Groups of eight a call bounds before it evaluates any: their places
+ * are kept from the bound to the evaluation (made again, 5% slower). */
+#define MIP_CHUNK 32
+
+/* The greatest cell maximum whose samples cannot beat fv (their float
+ * values being <= ub[i] <= fv), at least tvis: from ub's steps of about
+ * vb, then down while that overshoots (a maximum one too low only skips
+ * less). */
+static int cells_below(const vlr_scan *sc, float fv)
+{
+    float x = (fv - sc->ub[0]) * sc->ivb;
+    int i = x >= 255 ? 255 : x >= 0 ? (int)x : -1;
+    while (i >= 0 && sc->ub[i] > fv)
+        i--;
+    return i > sc->tvis ? i : sc->tvis;
+}
+
+/* A lane strictly above the greatest so far takes its place in vbest
+ * (its sample in vat): so each lane keeps the first of its greatest, and
+ * the ray's pick is the first of the lanes' greatest.  The bound T a
+ * chunk skips by is the seed's or the chunks' before: made anew after
+ * each group evaluated, the branches on it waited for the evaluation
+ * (MIP 512^2 9% slower, for fewer groups evaluated); evaluating the
+ * chunk's group of the greatest bound first, 20% slower; the groups to
+ * evaluate listed first, without a branch, 4% slower. */
+/* The ray's samples among the eight from s (of samples up to n - 1). */
+static int lanes_left(long s, long n)
+{
+    return n - s < 8 ? (int)(n - s) : 8;
+}
+
+/* The greatest (op max) or least (min) of eight, in every lane. */
+#define ACROSS8(op, x)                                                                         \
+    do {                                                                                       \
+        x = _mm256_##op##_epi32(x, _mm256_permute2x128_si256(x, x, 1));                        \
+        x = _mm256_##op##_epi32(x, _mm256_shuffle_epi32(x, _MM_SHUFFLE(1, 0, 3, 2)));          \
+        x = _mm256_##op##_epi32(x, _mm256_shuffle_epi32(x, _MM_SHUFFLE(2, 3, 0, 1)));          \
+    } while (0)
+
+__attribute__((target("avx2,fma"))) long vlr_mip_cells(const vlr_scan *sc, long k, long n,
+                                                       long seed, float *fv)
+{
+    const int *cm = (const int *)(const void *)sc->cm;
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    float best = -INFINITY;
+    if (seed >= 0) {
+        /* the seed's eight: the greatest of them is found again as the
+         * pick or behind an earlier sample as high, from just below it */
+        float top = _mm256_cvtss_f32(hmax8(values_live(sc, seed, lanes_left(seed, n))));
+        if (top > best)
+            best = nextafterf(top, -INFINITY);
+    }
+    __m256 vbest = _mm256_set1_ps(best);
+    __m256i vat = _mm256_set1_epi32(-1);
+    int T = cells_below(sc, best);
+    for (long s0 = k; s0 < n; s0 += 8 * MIP_CHUNK) {
+        int gmax[MIP_CHUNK], ng = n - s0 < 8 * MIP_CHUNK ? (int)((n - s0 + 7) / 8) : MIP_CHUNK;
+        __m256i off[MIP_CHUNK];
+        __m256 t[MIP_CHUNK][3];
+        for (int g = 0; g < ng; g++) {   /* the groups' greatest cell maxima */
+            place8 pl;
+            long s = s0 + 8 * g;
+            place_samples(sc, s, &pl);
+            __m256i c = _mm256_i32gather_epi32(cm, pl.off, 1);
+            c = _mm256_and_si256(c, _mm256_set1_epi32(0xff));
+            c = _mm256_and_si256(c, _mm256_castps_si256(live8(lanes_left(s, n))));
+            ACROSS8(max, c);
+            gmax[g] = _mm256_cvtsi256_si32(c);
+            off[g] = pl.off;
+            memcpy(t[g], pl.t, sizeof t[g]);
+        }
+        for (int g = 0; g < ng; g++) {
+            if (gmax[g] <= T)
+                continue;
+            place8 pl;
+            long s = s0 + 8 * g;
+            pl.off = off[g];
+            memcpy(pl.t, t[g], sizeof pl.t);
+            __m256 v = live_only(placed_values(sc, &pl, 0), lanes_left(s, n));
+            __m256 above = _mm256_cmp_ps(v, vbest, _CMP_GT_OQ);
+            vbest = _mm256_blendv_ps(vbest, v, above);
+            vat = _mm256_blendv_epi8(vat, _mm256_add_epi32(_mm256_set1_epi32((int)s), lane),
+                                     _mm256_castps_si256(above));
+        }
+        T = cells_below(sc, _mm256_cvtss_f32(hmax8(vbest)));
+    }
+    __m256 m = hmax8(vbest);
+    float top = _mm256_cvtss_f32(m);
+    if (!(top > best))
+        return -1;
+    __m256i at = _mm256_blendv_epi8(_mm256_set1_epi32(INT32_MAX), vat,
+                                    _mm256_castps_si256(_mm256_cmp_ps(vbest, m, _CMP_EQ_OQ)));
+    ACROSS8(min, at);
+    *fv = top;
+    return _mm256_cvtsi256_si32(at);
+}
+#undef ACROSS8
 
 __attribute__((target("avx2,fma"))) unsigned vlr_scan8_out(const vlr_scan *sc, long k, int valid,
                                                            float lo, float hi)
@@ -858,6 +980,11 @@ unsigned vlr_scan8_out(const vlr_scan *sc, long k, int valid, float lo, float hi
 int vlr_scan_max(const vlr_scan *sc, long k, int valid, float above, float *vmax)
 {
     (void)sc, (void)k, (void)valid, (void)above, (void)vmax;
+    return -1;   /* not called: vlr_simd_ok() is 0 */
+}
+long vlr_mip_cells(const vlr_scan *sc, long k, long n, long seed, float *fv)
+{
+    (void)sc, (void)k, (void)n, (void)seed, (void)fv;
     return -1;   /* not called: vlr_simd_ok() is 0 */
 }
 long vlr_walk_clear(const vlr_fast *fa, const fray *fr, long k)

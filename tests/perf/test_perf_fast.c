@@ -223,7 +223,8 @@ static double exponent(const scene *sc)
  * its opacity with a transparent gap, its DVR in float eight samples at
  * once (vlr_dvr8), its MIP picks made in float (vlr_scan_max), a view
  * map of cells finer than 2 voxels. */
-enum { P_FOUR = 1, P_SCAN = 2, P_GAP = 4, P_F8 = 8, P_M8 = 16, P_FINE = 32, P_SOLO = 64 };
+enum { P_FOUR = 1, P_SCAN = 2, P_GAP = 4, P_F8 = 8, P_M8 = 16, P_FINE = 32, P_SOLO = 64,
+       P_CELLS = 128 };
 
 /* Whether unit u of the view map (model/fast.h's urow) is not empty. */
 static int unit_full(const vlp_fast *f, const int u[3])
@@ -346,6 +347,103 @@ static void way_check(const vlr_ctx *c, const vlr_obj *ob)
     assert_true(left * 100 < lanes);   /* the common case is the four at once */
 }
 
+/* The float MIP's first sample of the greatest value among samples k ..
+ * n - 1 of scan sc, by every sample in runs of vlr_scan_max (-1: none). */
+static long mip_every(const vlr_scan *sc, long k, long n, float *fv)
+{
+    long pick = -1;
+    *fv = -INFINITY;
+    for (long s = k; s < n; s += VLR_MIP_RUN) {
+        int j = vlr_scan_max(sc, s, n - s < VLR_MIP_RUN ? (int)(n - s) : VLR_MIP_RUN, *fv, fv);
+        pick = j >= 0 ? s + j : pick;
+    }
+    return pick;
+}
+
+/* The float MIP by the cells' maxima (vlr_mip_cells) against every
+ * sample (mip_every), with no seed and with seeds at, before and after
+ * the pick and elsewhere: the same pick and value whenever the pick is
+ * visible (else none, or one not visible), on lines of every direction
+ * and step through and around the volume, and along the axes through
+ * the voxels' centres, where samples of one value are common (the first
+ * of them is the pick).  The cells' maxima against their definition, and
+ * the maxima it skips as holding no visible sample against the opacity. */
+static void mip_check(const vlr_obj *ob)
+{
+    const vlr_fast *fa = ob->fast;
+    const vlp_fast *pf = fa->pf;
+    const int *d = pf->dim;
+    for (int k = 0; k < d[2]; k++)
+        for (int j = 0; j < d[1]; j++)
+            for (int i = 0; i < d[0]; i++) {
+                int m = 0, c[3] = {i, j, k};
+                for (int corner = 0; corner < 8; corner++) {
+                    ptrdiff_t at = 0;
+                    for (int a = 0; a < 3; a++) {
+                        int up = c[a] + (corner >> a & 1);   /* the last voxel its own */
+                        at += (up < d[a] ? up : c[a]) * pf->st[a];
+                    }
+                    m = pf->u8[at] > m ? pf->u8[at] : m;
+                }
+                assert_int_equal(pf->cellmax[i + pf->st[1] * j + pf->st[2] * k], m);
+            }
+    for (int i = 0; i <= fa->scan.tvis; i++)   /* cells no visible sample can lie in */
+        assert_false(vlp_fast_node(pf, pf->field[0], fa->scan.ub[i]) > 0);
+    unsigned seed = 7;
+    int visible = 0, ties = 0;
+    for (int line = 0; line < 6000; line++) {
+        vlr_scan sc = fa->scan;
+        long n = 3 * (d[0] + d[1] + d[2]);
+        if (line < 3 * 400) {   /* along axis a through voxel centres, both ways */
+            int a = line % 3, b = (a + 1) % 3, e = (a + 2) % 3, back = line / 3 % 2;
+            sc.xd[a] = back ? -1.0f : 1.0f;
+            sc.xd[b] = sc.xd[e] = 0;
+            sc.xs[a] = back ? (float)d[a] : -1.0f;
+            sc.xs[b] = (float)(line / 6 % d[b]);
+            sc.xs[e] = (float)(line / 6 / d[b] % d[e]);
+        } else {
+            float u[3], len = 0, step = line % 3 == 0 ? 1.0f : line % 3 == 1 ? 0.7f : 0.25f;
+            for (int a = 0; a < 3; a++) {
+                seed = seed * 1103515245u + 12345u;
+                sc.xs[a] = (float)(seed >> 8 & 0xffff) / 65536.0f * (d[a] + 4) - 2;
+                seed = seed * 1103515245u + 12345u;
+                u[a] = (float)(seed >> 8 & 0xffff) / 32768.0f - 1;
+                len += u[a] * u[a];
+            }
+            for (int a = 0; a < 3; a++) {
+                sc.xd[a] = u[a] / sqrtf(len) * step;
+                sc.xs[a] -= sc.xd[a] * n / 2;   /* the line passes the point half way */
+            }
+        }
+        float fv, fc;
+        long k = line % 5, pick = mip_every(&sc, k, n, &fv);
+        int vis = pick >= 0 && vlp_fast_node(pf, pf->field[0], fv) > 0;
+        visible += vis;
+        long seeds[] = {-1, pick, pick - 3, pick + 5, k + line % (n - k), n - 1};
+        for (int q = 0; q < 6; q++) {
+            if (seeds[q] < k || seeds[q] >= n)
+                seeds[q] = -1;
+            fc = -INFINITY;
+            long got = vlr_mip_cells(&sc, k, n, seeds[q], &fc);
+            if (vis && (got != pick || memcmp(&fc, &fv, sizeof fv)))
+                fail_msg("line %d, seed %ld: pick %ld (%.9g) by the cells, %ld (%.9g) by all",
+                         line, seeds[q], got, fc, pick, fv);
+            if (!vis && got >= 0)
+                assert_false(vlp_fast_node(pf, pf->field[0], fc) > 0);
+        }
+        if (vis) {   /* another sample of the pick's value after it */
+            float v;
+            for (long s = pick + 1; s < n; s++)
+                if (vlr_scan_max(&sc, s, 1, -INFINITY, &v) == 0 && v == fv) {
+                    ties++;
+                    break;
+                }
+        }
+    }
+    assert_true(visible > 1000);
+    assert_true(ties > 100);
+}
+
 /* Render sc with VL_NOFAST = nofast (NULL: unset) on `threads` threads;
  * the pixels (malloc'd).  fast: whether the object took the fast path;
  * paths: the P_ bits. */
@@ -431,11 +529,13 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
         map_check(&c, &c.objs[0]);
     if (fa && fa->way4 && c.solo == &c.objs[0] && c.cam.ortho)
         way_check(&c, &c.objs[0]);
+    if (fa && fa->scan.cm)
+        mip_check(&c.objs[0]);
     *paths = !fa ? 0
                  : (fa->shade4 ? P_FOUR : 0) | (fa->simd_dvr ? P_SCAN : 0) |
                        (fa->pf->n_gap > 0 ? P_GAP : 0) | (fa->dvr8 ? P_F8 : 0) |
                        (fa->mip8 ? P_M8 : 0) | (fa->vmap && fa->vmap->h < 2 ? P_FINE : 0) |
-                       (c.solo == &c.objs[0] ? P_SOLO : 0);
+                       (c.solo == &c.objs[0] ? P_SOLO : 0) | (fa->scan.cm ? P_CELLS : 0);
     vlr_ctx_free(&c);
     if (sc->second) {
         vlObject();                              /* general: a field function */
@@ -551,7 +651,9 @@ static void check(const scene *sc)
      * not too steep */
     assert_int_equal(!!(paths & P_M8), sc->mip && !sc->nearest && sc->map != 2 && sc->map != 3 &&
                                            sc->map != 5 && vlr_simd_ok());
-    assert_false(paths_scalar & (P_FOUR | P_SCAN | P_F8 | P_M8));
+    /* by the cells' maxima: the float MIP on uint8 data */
+    assert_int_equal(!!(paths & P_CELLS), (paths & P_M8) && !sc->fdata);
+    assert_false(paths_scalar & (P_FOUR | P_SCAN | P_F8 | P_M8 | P_CELLS));
     /* the view map's cells: finer than 2 voxels where a pixel is a quarter
      * voxel or less (a zoomed orthographic view), 2 here otherwise */
     assert_int_equal(!!(paths & P_FINE), sc->zoom > 1 && !sc->persp);
