@@ -272,14 +272,6 @@ static int cells_below(const vlr_scan *sc, float fv)
     return i > sc->tvis ? i : sc->tvis;
 }
 
-/* A lane strictly above the greatest so far takes its place in vbest
- * (its sample in vat): so each lane keeps the first of its greatest, and
- * the ray's pick is the first of the lanes' greatest.  The bound T a
- * chunk skips by is the seed's or the chunks' before: made anew after
- * each group evaluated, the branches on it waited for the evaluation
- * (MIP 512^2 9% slower, for fewer groups evaluated); evaluating the
- * chunk's group of the greatest bound first, 20% slower; the groups to
- * evaluate listed first, without a branch, 4% slower. */
 /* The ray's samples among the eight from s (of samples up to n - 1). */
 static int lanes_left(long s, long n)
 {
@@ -294,22 +286,57 @@ static int lanes_left(long s, long n)
         x = _mm256_##op##_epi32(x, _mm256_shuffle_epi32(x, _MM_SHUFFLE(2, 3, 0, 1)));          \
     } while (0)
 
+/* The greatest so far, lane by lane, and each one's sample: a lane's
+ * first of its greatest, so that the first of the lanes' greatest is the
+ * first of the greatest. */
+typedef struct mip_best {
+    __m256 v;
+    __m256i at;
+} mip_best;
+
+/* Group g of a chunk (its first sample s, of samples up to n - 1) into b. */
+__attribute__((target("avx2,fma"))) static void mip_group(const vlr_scan *sc, const __m256i *off,
+                                                          __m256 (*t)[3], int g, long s, long n,
+                                                          mip_best *b)
+{
+    place8 pl;
+    pl.off = off[g];
+    memcpy(pl.t, t[g], sizeof pl.t);
+    __m256 v = live_only(placed_values(sc, &pl, 0), lanes_left(s, n));
+    __m256 above = _mm256_cmp_ps(v, b->v, _CMP_GT_OQ);
+    __m256i at = _mm256_add_epi32(_mm256_set1_epi32((int)s), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    b->v = _mm256_blendv_ps(b->v, v, above);
+    b->at = _mm256_blendv_epi8(b->at, at, _mm256_castps_si256(above));
+}
+
+/* b's greatest (-inf: none) and its first sample. */
+__attribute__((target("avx2,fma"))) static float mip_first(const mip_best *b, long *at)
+{
+    __m256 m = hmax8(b->v);
+    __m256i first = _mm256_blendv_epi8(_mm256_set1_epi32(INT32_MAX), b->at,
+                                       _mm256_castps_si256(_mm256_cmp_ps(b->v, m, _CMP_EQ_OQ)));
+    ACROSS8(min, first);
+    *at = _mm256_cvtsi256_si32(first);
+    return _mm256_cvtss_f32(m);
+}
+
+/* The seed's group, of the first chunk, is evaluated first, from the
+ * places its bound was made with (the seed's own eight, evaluated apart
+ * before the bounds, took 2.5% longer: the group holding their greatest
+ * was evaluated again); the others are evaluated in order
+ * into a best of their own, so that which comes first among equals is
+ * settled by the samples' order at the end.  The bound T a chunk skips by
+ * is the seed's or the chunks' before: made anew after each group
+ * evaluated, the branches on it waited for the evaluation (MIP 512^2 9%
+ * slower, for fewer groups evaluated); evaluating the chunk's group of
+ * the greatest bound first, 20% slower; the groups to evaluate listed
+ * first, without a branch, 4% slower. */
 __attribute__((target("avx2,fma"))) long vlr_mip_cells(const vlr_scan *sc, long k, long n,
                                                        long seed, float *fv)
 {
     const int *cm = (const int *)(const void *)sc->cm;
-    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    float best = -INFINITY;
-    if (seed >= 0) {
-        /* the seed's eight: the greatest of them is found again as the
-         * pick or behind an earlier sample as high, from just below it */
-        float top = _mm256_cvtss_f32(hmax8(values_live(sc, seed, lanes_left(seed, n))));
-        if (top > best)
-            best = nextafterf(top, -INFINITY);
-    }
-    __m256 vbest = _mm256_set1_ps(best);
-    __m256i vat = _mm256_set1_epi32(-1);
-    int T = cells_below(sc, best);
+    mip_best in_order = {_mm256_set1_ps(-INFINITY), _mm256_set1_epi32(-1)}, first = in_order;
+    int T = sc->tvis, gs = seed >= k && seed < k + 8 * MIP_CHUNK ? (int)((seed - k) / 8) : -1;
     for (long s0 = k; s0 < n; s0 += 8 * MIP_CHUNK) {
         int gmax[MIP_CHUNK], ng = n - s0 < 8 * MIP_CHUNK ? (int)((n - s0 + 7) / 8) : MIP_CHUNK;
         __m256i off[MIP_CHUNK];
@@ -326,30 +353,28 @@ __attribute__((target("avx2,fma"))) long vlr_mip_cells(const vlr_scan *sc, long 
             off[g] = pl.off;
             memcpy(t[g], pl.t, sizeof t[g]);
         }
-        for (int g = 0; g < ng; g++) {
-            if (gmax[g] <= T)
-                continue;
-            place8 pl;
-            long s = s0 + 8 * g;
-            pl.off = off[g];
-            memcpy(pl.t, t[g], sizeof pl.t);
-            __m256 v = live_only(placed_values(sc, &pl, 0), lanes_left(s, n));
-            __m256 above = _mm256_cmp_ps(v, vbest, _CMP_GT_OQ);
-            vbest = _mm256_blendv_ps(vbest, v, above);
-            vat = _mm256_blendv_epi8(vat, _mm256_add_epi32(_mm256_set1_epi32((int)s), lane),
-                                     _mm256_castps_si256(above));
+        if (s0 == k && gs >= 0 && gmax[gs] > T) {
+            /* no other sample below its greatest can be the pick, nor one
+             * as high after it (one before it is found in order) */
+            long at;
+            mip_group(sc, off, t, gs, k + 8 * gs, n, &first);
+            T = cells_below(sc, nextafterf(mip_first(&first, &at), -INFINITY));
         }
-        T = cells_below(sc, _mm256_cvtss_f32(hmax8(vbest)));
+        for (int g = 0; g < ng; g++)
+            if (gmax[g] > T && !(s0 == k && g == gs))
+                mip_group(sc, off, t, g, s0 + 8 * g, n, &in_order);
+        T = cells_below(sc, _mm256_cvtss_f32(hmax8(in_order.v)));
     }
-    __m256 m = hmax8(vbest);
-    float top = _mm256_cvtss_f32(m);
-    if (!(top > best))
+    long at, at1;
+    float top = mip_first(&in_order, &at), top1 = mip_first(&first, &at1);
+    if (top1 > top || (top1 == top && at1 < at)) {
+        top = top1;
+        at = at1;
+    }
+    if (top == -INFINITY)
         return -1;
-    __m256i at = _mm256_blendv_epi8(_mm256_set1_epi32(INT32_MAX), vat,
-                                    _mm256_castps_si256(_mm256_cmp_ps(vbest, m, _CMP_EQ_OQ)));
-    ACROSS8(min, at);
     *fv = top;
-    return _mm256_cvtsi256_si32(at);
+    return at;
 }
 #undef ACROSS8
 
