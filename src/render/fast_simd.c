@@ -29,7 +29,10 @@
  * lanes wide, four of them its values' own (fused multiply-adds allowed:
  * its results are held to 1/255, not to the doubles' bits).
  * vlr_scan_max gives a MIP ray's first sample of the greatest float
- * value.  vlr_walk_clear and vlr_solo_way4 place samples and make rays'
+ * value among a run of samples, vlr_mip_cells along a whole ray, each
+ * group of eight first bounded by its cells' greatest voxels (one
+ * 32-bit gather of a table of them) and evaluated only where it may
+ * beat the greatest so far.  vlr_walk_clear and vlr_solo_way4 place samples and make rays'
  * ways in doubles, four lanes with the scalar operations each, so the
  * same bits (tests/perf checks both lane by lane).
  */
