@@ -275,6 +275,19 @@ static int cells_below(const vlr_scan *sc, float fv)
     return i > sc->tvis ? i : sc->tvis;
 }
 
+/* The greatest float below x (x itself when not finite): nextafterf(x,
+ * -INFINITY) without the library's call (MIP 512^2 1% faster). */
+static float float_below(float x)
+{
+    uint32_t b;
+    if (!(x > -INFINITY && x < INFINITY))
+        return x;
+    memcpy(&b, &x, sizeof b);
+    b = x > 0 ? b - 1 : x < 0 ? b + 1 : 0x80000001u;   /* below 0: -FLT_TRUE_MIN */
+    memcpy(&x, &b, sizeof x);
+    return x;
+}
+
 /* The ray's samples among the eight from s (of samples up to n - 1). */
 static int lanes_left(long s, long n)
 {
@@ -298,9 +311,9 @@ typedef struct mip_best {
 } mip_best;
 
 /* Group g of a chunk (its first sample s, of samples up to n - 1) into b. */
-__attribute__((target("avx2,fma"))) static void mip_group(const vlr_scan *sc, const __m256i *off,
-                                                          __m256 (*t)[3], int g, long s, long n,
-                                                          mip_best *b)
+__attribute__((target("avx2,fma"))) static inline __attribute__((always_inline)) void
+mip_group(const vlr_scan *sc, const __m256i *off, __m256 (*t)[3], int g, long s, long n,
+          mip_best *b)
 {
     place8 pl;
     pl.off = off[g];
@@ -361,7 +374,7 @@ __attribute__((target("avx2,fma"))) long vlr_mip_cells(const vlr_scan *sc, long 
              * as high after it (one before it is found in order) */
             long at;
             mip_group(sc, off, t, gs, k + 8 * gs, n, &first);
-            T = cells_below(sc, nextafterf(mip_first(&first, &at), -INFINITY));
+            T = cells_below(sc, float_below(mip_first(&first, &at)));
         }
         for (int g = 0; g < ng; g++)
             if (gmax[g] > T && !(s0 == k && g == gs))
