@@ -10,8 +10,9 @@
  * pixels from the top left corner, is the window point
  * centre + (px/w - 1/2) ww r - (py/h - 1/2) wh u.  Perspective rays leave
  * the eye through it; orthographic rays run along d through it, starting
- * one unit before the sphere bounding every object, so that nothing
- * between the window and the eye is lost.  Samples are placed from where
+ * one unit (or, for a smaller sphere, its radius) before the sphere
+ * bounding every object, so that nothing between the window and the eye
+ * is lost.  Samples are placed from where
  * a ray enters each object (trace.c), so the start changes no picture.
  *
  * Hostile but valid cameras (API.md accepts any finite vectors, viewport
@@ -105,6 +106,11 @@ void vlr_camera_init(vlr_cam *cam, const vls_scene *s, const vlr_obj *objs, int 
         vl_v3_scale(ext, ext, 1 / m);
         cam->sr = 0.5 * m * vl_v3_len(ext);     /* infinite only for infinite boxes */
     }
+    /* a unit, or the radius of a smaller sphere: a unit before a scene a
+     * few 1e-16 across, its rays' origins rounded to 1e-16, put them a
+     * voxel or more off their pixels (the view map, made from the
+     * window, then disagreed with the rays) */
+    cam->lead = cam->sr > 0 && cam->sr < 1 ? cam->sr : 1;
 }
 
 /* Image point (px, py)'s offsets from the window's centre: a along r, b
@@ -137,7 +143,7 @@ void vlr_camera_ray(const vlr_cam *cam, double px, double py, vlr_ray *r)
     if (cam->ortho) {
         vl_v3_copy(r->d, cam->d);
         vl_v3_sub(to, cam->sc, p);
-        vl_v3_madd(r->o, p, cam->d, vl_v3_dot(to, cam->d) - cam->sr - 1);
+        vl_v3_madd(r->o, p, cam->d, vl_v3_dot(to, cam->d) - cam->sr - cam->lead);
     } else {
         vl_v3_copy(r->o, cam->eye);
         vl_v3_sub(r->d, p, cam->eye);

@@ -277,9 +277,19 @@ static int dvr8_setup(const vlr_ctx *c, const vlr_obj *ob, vlr_fast *fa)
     o->below = o->ka[0];
     o->above = o->ka[n - 1];
     o->expo = (float)ob->expo;
+    /* the normal is made unit, so nm may be scaled: by a power of two
+     * (exact) where its largest entry is far from 1, as in a scene some
+     * 1e-20 across, whose normals' squares would overflow a float (or
+     * 1e20, whose would be subnormal) */
+    double big = 0;
+    for (int a = 0; a < 9; a++)
+        big = fmax(big, fabs(fa->nm[a / 3][a % 3]));
+    int e = 0;
+    if (big > 0x1p20 || (big > 0 && big < 0x1p-20))
+        frexp(big, &e);
     for (int a = 0; a < 3; a++) {
         for (int b = 0; b < 3; b++)
-            o->nm[a][b] = (float)fa->nm[a][b];
+            o->nm[a][b] = (float)ldexp(fa->nm[a][b], -e);
         o->c[a] = (float)fa->f[1 + a];
         o->lo[a] = 1;   /* inner(): the cell and a voxel around it inside */
         o->hi[a] = fa->n[a] - 3;

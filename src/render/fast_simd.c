@@ -750,7 +750,7 @@ WAY4 unsigned vlr_camera_ray4(const vlr_cam *cam, const double px[4], const doub
     for (int i = 1; i < 3; i++)
         dot = _mm256_add_pd(dot, _mm256_mul_pd(_mm256_sub_pd(_mm256_set1_pd(cam->sc[i]), P[i]),
                                                _mm256_set1_pd(cam->d[i])));
-    __m256d t = _mm256_sub_pd(_mm256_sub_pd(dot, _mm256_set1_pd(cam->sr)), _mm256_set1_pd(1));
+    __m256d t = _mm256_sub_pd(_mm256_sub_pd(dot, _mm256_set1_pd(cam->sr)), _mm256_set1_pd(cam->lead));
     double o[3][4];
     for (int i = 0; i < 3; i++) {
         __m256d x = _mm256_add_pd(P[i], _mm256_mul_pd(_mm256_set1_pd(cam->d[i]), t));

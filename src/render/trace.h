@@ -67,6 +67,7 @@ typedef struct vlr_cam {
     double ww, wh;             /* window width and height, world units */
     int w, h;                  /* image size */
     double sc[3], sr;          /* sphere bounding every object (orthographic start) */
+    double lead;               /* how far before it orthographic rays start */
     int unit;                  /* d is a unit vector: an orthographic view's rays take it */
     int four;                  /* orthographic, unit and AVX2: vlr_camera_ray4 runs */
 } vlr_cam;

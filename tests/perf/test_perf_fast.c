@@ -20,15 +20,19 @@
  * transfer functions, ramps and lookup tables, nearest and trilinear
  * filters, uint8 and float data, normalisation, a step size other than
  * the opacity's, a second channel, a vlBoundary crop, rotated, scaled,
- * mirrored and perspective views, super-sampling, and a ray meeting two
- * objects.  The fast path must also be the one taken (checked in the
+ * mirrored and perspective views, super-sampling, a ray meeting two
+ * objects, and a whole scene 1e20 times larger or smaller (normals far
+ * from a float's range: the float DVR scales its normal matrix).  The fast path must also be the one taken (checked in the
  * object's analysis) and give the same bytes for any number of threads.
  * Apart, the cells' bits and the fine grid the fast path skips by are
  * checked against their definition, and the float DVR's walk to a ray's
  * first cell that is not clear against the bits (test_clear_cells); so
  * is each scene's view map, ray by ray (map_check), and the ways of a
  * lone object's primary rays made four at once against one at a time
- * (way_check).
+ * (way_check); the float MIP by the cells' maxima against every sample
+ * (mip_check); and the float DVR's exact form of a unit normal, where the
+ * reciprocal square root's estimate cannot serve, against the estimate
+ * (far_check).
  */
 #include "api/api.h"
 #include "model/eval.h"
@@ -74,6 +78,7 @@ typedef struct scene {
     int plateau;                 /* the data with a flat box (zero gradients) */
     int zoom;                    /* the window that many times smaller (0: 1): the
                                     view map's cells finer than 2 voxels */
+    double world;                /* the whole scene that many times larger (0: 1) */
 } scene;
 
 /* A blob of a few spheres over an empty background, with a bright slab
@@ -180,9 +185,13 @@ static void camera(const scene *sc)
         return;
     }
     double d[3] = {0.55, -0.35, 0.76}, n = sqrt(0.55 * 0.55 + 0.35 * 0.35 + 0.76 * 0.76);
-    double side = 46.0 / (sc->zoom ? sc->zoom : 1);
-    vlcamera c = {{15 - 80 * d[0] / n, 13 - 80 * d[1] / n, 11 - 80 * d[2] / n}, {15, 13, 11},
-                  {0, 1, 0}, 1, {side, side}, VL_ORTHOGRAPHIC};
+    double w = sc->world > 0 ? sc->world : 1, side = w * 46.0 / (sc->zoom ? sc->zoom : 1);
+    vlcamera c = {{w * (15 - 80 * d[0] / n), w * (13 - 80 * d[1] / n), w * (11 - 80 * d[2] / n)},
+                  {15 * w, 13 * w, 11 * w},
+                  {0, 1, 0},
+                  w,
+                  {side, side},
+                  VL_ORTHOGRAPHIC};
     vlCamera(&c);
 }
 
@@ -210,6 +219,8 @@ static void transform(const scene *sc)
         vlScale(X, Y, Z);
         break;
     }
+    if (sc->world > 0)
+        vlScale(sc->world, sc->world, sc->world);
 }
 
 /* The exponent N of sc's DVR object. */
@@ -444,6 +455,70 @@ static void mip_check(const vlr_obj *ob)
     assert_true(ties > 100);
 }
 
+/* Ray r's colour and opacity by the float DVR (vlr_dvr8) with shading
+ * terms o, its samples' cells all inner (else 0). */
+static int dvr8_ray(const vlr_obj *ob, const vlr_f8 *o, const vlr_ray *r, float rgb[3], float *acc)
+{
+    const vlr_fast *fa = ob->fast;
+    vlr_sray w;
+    vlr_solo_way(ob, r, &w);
+    rgb[0] = rgb[1] = rgb[2] = *acc = 0;
+    if (!w.live)
+        return 0;
+    vlr_scan sc = fa->scan;
+    for (int a = 0; a < 3; a++) {
+        sc.xs[a] = (float)w.fr.xs[a];
+        sc.xd[a] = (float)w.fr.xd[a];
+    }
+    for (long k = w.k; k < w.fr.n; k += 8) {
+        float kk[8];
+        unsigned edge;
+        int opaque = vlr_dvr8(o, &fa->view8, &sc, k, w.fr.n - k < 8 ? (int)(w.fr.n - k) : 8, rgb,
+                              acc, kk, &edge);
+        if (edge)
+            return 0;
+        if (opaque)
+            break;
+    }
+    return *acc > 0;
+}
+
+/* The float DVR's normals made unit where their squared length is far
+ * outside a float's (1e-30 .. 1e30: the reciprocal square root's
+ * estimate would be infinite or zero), its exact form: the shading terms
+ * with nm scaled by 2^-64 and 2^50 against as they are, ray by ray,
+ * within 1e-5 (a ray's opacity the same bits: it has no normal). */
+static void far_check(const vlr_ctx *c, const vlr_obj *ob)
+{
+    const vlr_fast *fa = ob->fast;
+    vlr_f8 small = fa->f8, large = fa->f8;
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) {
+            small.nm[a][b] = ldexpf(fa->f8.nm[a][b], -64);
+            large.nm[a][b] = ldexpf(fa->f8.nm[a][b], 50);
+        }
+    int seen = 0;
+    for (int j = 0; j < H; j++)
+        for (int i = 0; i < W; i++) {
+            vlr_ray r;
+            float rgb[3], acc, f[2][3], fa2[2];
+            vlr_camera_ray(&c->cam, i + 0.5, j + 0.5, &r);
+            if (!dvr8_ray(ob, &fa->f8, &r, rgb, &acc))
+                continue;
+            dvr8_ray(ob, &small, &r, f[0], &fa2[0]);
+            dvr8_ray(ob, &large, &r, f[1], &fa2[1]);
+            seen++;
+            for (int v = 0; v < 2; v++) {
+                assert_true(fa2[v] == acc);
+                for (int ch = 0; ch < 3; ch++)
+                    if (!(fabsf(f[v][ch] - rgb[ch]) <= 1e-5f))
+                        fail_msg("pixel (%d, %d): channel %d %g with nm scaled by 2^%d, %g as it is",
+                                 i, j, ch, f[v][ch], v ? 50 : -64, rgb[ch]);
+            }
+        }
+    assert_true(seen > 100);
+}
+
 /* Render sc with VL_NOFAST = nofast (NULL: unset) on `threads` threads;
  * the pixels (malloc'd).  fast: whether the object took the fast path;
  * paths: the P_ bits. */
@@ -481,7 +556,8 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
     if (sc->unlit)
         vlToggle(VL_RECEIVELIGHT, VL_FALSE);
     vlRenderType(sc->mip ? VL_MIP : VL_DVR);
-    vlStepSize(sc->step > 0 ? sc->step : 1, 1);
+    double w = sc->world > 0 ? sc->world : 1;
+    vlStepSize(w * (sc->step > 0 ? sc->step : 1), w);
     vlInterpolationType(sc->nearest ? VL_NN : VL_LINEAR, 0, 0);
     vlObject();
     transform(sc);
@@ -531,6 +607,8 @@ static unsigned char *render(const scene *sc, const char *nofast, const char *th
         way_check(&c, &c.objs[0]);
     if (fa && fa->scan.cm)
         mip_check(&c.objs[0]);
+    if (fa && fa->dvr8 && c.cam.ortho && !sc->world)
+        far_check(&c, &c.objs[0]);
     *paths = !fa ? 0
                  : (fa->shade4 ? P_FOUR : 0) | (fa->simd_dvr ? P_SCAN : 0) |
                        (fa->pf->n_gap > 0 ? P_GAP : 0) | (fa->dvr8 ? P_F8 : 0) |
@@ -694,6 +772,10 @@ static void test_dvr_lit(void **state)
     check(SCENE(.name = "dvr lit, flipped axis, perspective", .xform = XF_FLIPAXIS, .persp = 1));
     check(SCENE(.name = "dvr lit, nearest", .nearest = 1, .xform = XF_ROTATED));
     check(SCENE(.name = "dvr lit, step 0.7", .step = 0.7, .xform = XF_MIRRORED));
+    /* normals far from unit length in float: the float DVR's exact form
+     * (1 / sqrt where the estimate cannot serve) */
+    check(SCENE(.name = "dvr lit, the world 1e20 times larger", .world = 1e20, .lean = 1));
+    check(SCENE(.name = "dvr lit, the world 1e-20 times as large", .world = 1e-20, .lean = 1));
 }
 
 static void test_dvr_data(void **state)
