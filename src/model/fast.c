@@ -780,7 +780,7 @@ vlp_fast *vlp_fast_build(const vls_object *o)
     opacity_gaps(f);
     f->rises = f->mono && rises(f);
     if (o->set.render_type == VL_MIP && f->u8 && !f->nn && f->rises && f->vb > 0) {
-        /* the float MIP's bound per sample (render/fast.c mip_cells) */
+        /* the float MIP's bound per sample (render/fast.c mip_cells_setup) */
         if (!(f->cellmax = vl_malloc(voxels + VLP_FAST_PAD))) {
             vlp_fast_free(f);
             return NULL;

@@ -12,8 +12,8 @@
  * the eye through it; orthographic rays run along d through it, starting
  * one unit (or, for a smaller sphere, its radius) before the sphere
  * bounding every object, so that nothing between the window and the eye
- * is lost.  Samples are placed from where
- * a ray enters each object (trace.c), so the start changes no picture.
+ * is lost.  Samples are placed from where a ray enters each object
+ * (trace.c), so the start changes no picture.
  *
  * Hostile but valid cameras (API.md accepts any finite vectors, viewport
  * and aspect): the straightforward arithmetic overflows when the window or

@@ -196,7 +196,8 @@ typedef struct vlr_fast {
                                      whose greatest voxel is i */
     int shade4;                   /* DVR samples are shaded four at once: vlr_shade4 */
     int dvr8;                     /* DVR in float, eight samples at once: vlr_dvr8 */
-    int mip8;                     /* MIP picks in float: vlr_scan_max */
+    int mip8;                     /* MIP picks in float: vlr_mip_cells (scan.cm set)
+                                     or vlr_scan_max */
     vlr_f8 f8;
     vlr_f8ray view8;              /* the view's rays' shading terms in float */
     vlr_vmap *vmap;               /* NULL: no orthographic view, or no memory for it */
@@ -227,9 +228,10 @@ int vlr_scan_max(const vlr_scan *sc, long k, int valid, float above, float *vmax
 
 /* The float MIP's pick among samples k .. n - 1 by the cells' maxima
  * (sc->cm set): the first sample of the greatest float value (its index,
- * its value in *fv), or -1 when no sample is visible.  Seed (-1: none),
- * a sample as high as a nearby ray's pick, is evaluated first, so that
- * the groups of eight whose cells cannot beat it are never evaluated. */
+ * its value in *fv), or -1 when no sample is visible.  The group of
+ * eight holding sample seed (-1: none; where a nearby ray found its
+ * pick) is evaluated first, so that the groups whose cells cannot beat
+ * it are never evaluated. */
 long vlr_mip_cells(const vlr_scan *sc, long k, long n, long seed, float *fv);
 
 /* Of the `valid` DVR samples k .. k + valid - 1: bit j clear when sample

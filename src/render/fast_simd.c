@@ -32,9 +32,10 @@
  * value among a run of samples, vlr_mip_cells along a whole ray, each
  * group of eight first bounded by its cells' greatest voxels (one
  * 32-bit gather of a table of them) and evaluated only where it may
- * beat the greatest so far.  vlr_walk_clear and vlr_solo_way4 place samples and make rays'
- * ways in doubles, four lanes with the scalar operations each, so the
- * same bits (tests/perf checks both lane by lane).
+ * beat the greatest so far.  vlr_walk_clear and vlr_solo_way4 place
+ * samples and make rays' ways in doubles, four lanes with the scalar
+ * operations each, so the same bits (tests/perf checks both lane by
+ * lane).
  */
 #include <math.h>
 #include <string.h>
@@ -320,7 +321,8 @@ mip_group(const vlr_scan *sc, const __m256i *off, __m256 (*t)[3], int g, long s,
     memcpy(pl.t, t[g], sizeof pl.t);
     __m256 v = live_only(placed_values(sc, &pl, 0), lanes_left(s, n));
     __m256 above = _mm256_cmp_ps(v, b->v, _CMP_GT_OQ);
-    __m256i at = _mm256_add_epi32(_mm256_set1_epi32((int)s), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    __m256i at = _mm256_add_epi32(_mm256_set1_epi32((int)s),
+                                  _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
     b->v = _mm256_blendv_ps(b->v, v, above);
     b->at = _mm256_blendv_epi8(b->at, at, _mm256_castps_si256(above));
 }
@@ -750,7 +752,8 @@ WAY4 unsigned vlr_camera_ray4(const vlr_cam *cam, const double px[4], const doub
     for (int i = 1; i < 3; i++)
         dot = _mm256_add_pd(dot, _mm256_mul_pd(_mm256_sub_pd(_mm256_set1_pd(cam->sc[i]), P[i]),
                                                _mm256_set1_pd(cam->d[i])));
-    __m256d t = _mm256_sub_pd(_mm256_sub_pd(dot, _mm256_set1_pd(cam->sr)), _mm256_set1_pd(cam->lead));
+    __m256d t = _mm256_sub_pd(_mm256_sub_pd(dot, _mm256_set1_pd(cam->sr)),
+                              _mm256_set1_pd(cam->lead));
     double o[3][4];
     for (int i = 0; i < 3; i++) {
         __m256d x = _mm256_add_pd(P[i], _mm256_mul_pd(_mm256_set1_pd(cam->d[i]), t));
