@@ -22,8 +22,9 @@
  * the opacity's, a second channel, a vlBoundary crop, rotated, scaled,
  * mirrored and perspective views, super-sampling, a ray meeting two
  * objects, and a whole scene 1e20 times larger or smaller (normals far
- * from a float's range: the float DVR scales its normal matrix).  The fast path must also be the one taken (checked in the
- * object's analysis) and give the same bytes for any number of threads.
+ * from a float's range: the float DVR scales its normal matrix).  The
+ * fast path must also be the one taken (checked in the object's
+ * analysis) and give the same bytes for any number of threads.
  * Apart, the cells' bits and the fine grid the fast path skips by are
  * checked against their definition, and the float DVR's walk to a ray's
  * first cell that is not clear against the bits (test_clear_cells); so
