@@ -250,6 +250,13 @@ static int float_ok(const vlr_fast *fa, int i)
            n->map->type == VL_RAMP && fa->delta * ramp_slope(n->map, n->j) <= 1.0 / 512;
 }
 
+/* x, in float, in all eight of l. */
+static void lanes(vlr_lanes l, double x)
+{
+    for (int i = 0; i < 8; i++)
+        l[i] = (float)x;
+}
+
 /* The float DVR's terms (vlr_dvr8), for a lean object shaded in fours
  * whose opacity is a transfer function of the value of at most
  * VLR_F8_KNOTS knots; 0 when it cannot serve the object. */
@@ -289,21 +296,21 @@ static int dvr8_setup(const vlr_ctx *c, const vlr_obj *ob, vlr_fast *fa)
         frexp(big, &e);
     for (int a = 0; a < 3; a++) {
         for (int b = 0; b < 3; b++)
-            o->nm[a][b] = (float)ldexp(fa->nm[a][b], -e);
-        o->c[a] = (float)fa->f[1 + a];
+            lanes(o->nm[a][b], ldexp(fa->nm[a][b], -e));
+        lanes(o->c[a], fa->f[1 + a]);
         o->lo[a] = 1;   /* inner(): the cell and a voxel around it inside */
         o->hi[a] = fa->n[a] - 3;
     }
     o->safe = (int)(pf->st[0] + pf->st[1] + pf->st[2]);   /* cell lo = (1, 1, 1) */
-    o->kd = (float)fa->f[5];
-    o->ksp = (float)fa->f[6];
+    lanes(o->kd, fa->f[5]);
+    lanes(o->ksp, fa->f[6]);
     o->ne = fa->f[7] > 0 ? (int)fa->f[7] : 0;   /* whole, <= 64: shade4_ok */
     o->flip = (ob->toggles & VL_FLIPNORMALS) != 0;
     o->n_lights = c->n_lights;
     for (int l = 0; l < c->n_lights; l++)
         for (int i = 0; i < 3; i++) {
-            o->L[l][i] = (float)c->lights[l].l[i];
-            o->rgb[l][i] = c->lights[l].rgb[i];
+            lanes(o->L[l][i], c->lights[l].l[i]);
+            lanes(o->rgb[l][i], c->lights[l].rgb[i]);
         }
     return 1;
 }
@@ -624,9 +631,9 @@ static void fshade_make(const vlr_ctx *c, const vlr_obj *ob, const double d[3], 
 static void f8ray_make(const vlr_ctx *c, const fshade *sh, vlr_f8ray *r)
 {
     for (int i = 0; i < 3; i++) {
-        r->amb[i] = (float)sh->amb[i];
+        lanes(r->amb[i], sh->amb[i]);
         for (int l = 0; l < c->n_lights; l++)
-            r->H[l][i] = (float)sh->H[l][i];
+            lanes(r->H[l][i], sh->H[l][i]);
     }
 }
 

@@ -121,25 +121,30 @@ typedef struct fshade {
  * fast path): the opacity as pieces, from knot i on ka[i] + (v - kx[i])
  * ks[i] (a ramp's: model/mapping.c), below the first knot `below`, at and
  * above the last `above`; and the constant shading terms. */
+/* One value in each of eight lanes: an operand of the float DVR's lane
+ * by lane arithmetic as it lies, not broadcast at each use (DVR 512^2 on
+ * one thread 1.4% faster). */
+typedef float vlr_lanes[8];
+
 typedef struct vlr_f8 {
     float kx[VLR_F8_KNOTS], ka[VLR_F8_KNOTS], ks[VLR_F8_KNOTS];
     int nk;
     float below, above;
     float expo;                   /* alpha = 1 - (1 - o)^expo */
-    float nm[3][3];               /* fast.c's gradient -> world normal */
-    float c[3], kd, ksp;          /* colour, diffuse and specular coefficients */
+    vlr_lanes nm[3][3];           /* fast.c's gradient -> world normal */
+    vlr_lanes c[3], kd, ksp;      /* colour, diffuse and specular coefficients */
     int ne, flip;                 /* whole exponent; VL_FLIPNORMALS */
     int lo[3], hi[3];             /* a cell is inner when lo <= its corner <= hi */
     int safe;                     /* the first voxel of the inner cell lo, where the
                                      lanes not shaded read */
     int n_lights;                 /* the (directional) lights: towards each, its colour */
-    float L[VLR_FAST_LIGHTS][3], rgb[VLR_FAST_LIGHTS][3];
+    vlr_lanes L[VLR_FAST_LIGHTS][3], rgb[VLR_FAST_LIGHTS][3];
 } vlr_f8;
 
 /* A ray's shading terms in float: fshade's ambient term and half vectors. */
 typedef struct vlr_f8ray {
-    float amb[3];
-    float H[VLR_FAST_LIGHTS][3];
+    vlr_lanes amb[3];
+    vlr_lanes H[VLR_FAST_LIGHTS][3];
 } vlr_f8ray;
 
 /* The map's cell at grid point (u, v), both >= 0 and within the grid. */

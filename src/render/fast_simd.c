@@ -530,11 +530,11 @@ DVR8 static void gradient8(const vlr_scan *sc, const place8 *pl, __m256i off, __
 }
 
 /* a . b for one b in every lane (fused) */
-DVR8 static inline __m256 dot_ps(const __m256 a[3], const float b[3])
+DVR8 static inline __m256 dot_ps(const __m256 a[3], const vlr_lanes b[3])
 {
-    return _mm256_fmadd_ps(a[0], _mm256_set1_ps(b[0]),
-                           _mm256_fmadd_ps(a[1], _mm256_set1_ps(b[1]),
-                                           _mm256_mul_ps(a[2], _mm256_set1_ps(b[2]))));
+    return _mm256_fmadd_ps(a[0], _mm256_loadu_ps(b[0]),
+                           _mm256_fmadd_ps(a[1], _mm256_loadu_ps(b[1]),
+                                           _mm256_mul_ps(a[2], _mm256_loadu_ps(b[2]))));
 }
 
 /* x^e for a whole e >= 0 */
@@ -556,7 +556,7 @@ DVR8 static void shade8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc
     gradient8(sc, pl, off, g);
     for (int i = 0; i < 3; i++) {
         N[i] = dot_ps(g, o->nm[i]);
-        col[i] = _mm256_set1_ps(ry->amb[i]);
+        col[i] = _mm256_loadu_ps(ry->amb[i]);
     }
     __m256 len2 = _mm256_fmadd_ps(N[0], N[0], _mm256_fmadd_ps(N[1], N[1], _mm256_mul_ps(N[2], N[2])));
     __m256 lit = _mm256_cmp_ps(len2, zero, _CMP_GT_OQ);   /* a zero normal: ambient only */
@@ -584,14 +584,14 @@ DVR8 static void shade8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc
                 nl = _mm256_xor_ps(nl, sign);
                 nh = _mm256_xor_ps(nh, sign);
             }
-            __m256 diff = _mm256_mul_ps(_mm256_set1_ps(o->kd), _mm256_max_ps(nl, zero));
+            __m256 diff = _mm256_mul_ps(_mm256_loadu_ps(o->kd), _mm256_max_ps(nl, zero));
             /* a zero normal's lane (N 0 there) gets no specular term:
              * 0^0 would give one */
             __m256 spec = _mm256_and_ps(
-                _mm256_mul_ps(_mm256_set1_ps(o->ksp), power_ps(_mm256_max_ps(nh, zero), o->ne)), lit);
+                _mm256_mul_ps(_mm256_loadu_ps(o->ksp), power_ps(_mm256_max_ps(nh, zero), o->ne)), lit);
             for (int i = 0; i < 3; i++)
-                col[i] = _mm256_fmadd_ps(_mm256_set1_ps(o->rgb[l][i]),
-                                         _mm256_fmadd_ps(diff, _mm256_set1_ps(o->c[i]), spec), col[i]);
+                col[i] = _mm256_fmadd_ps(_mm256_loadu_ps(o->rgb[l][i]),
+                                         _mm256_fmadd_ps(diff, _mm256_loadu_ps(o->c[i]), spec), col[i]);
         }
     }
     for (int i = 0; i < 3; i++) {

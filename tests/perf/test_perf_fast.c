@@ -494,10 +494,11 @@ static void far_check(const vlr_ctx *c, const vlr_obj *ob)
     const vlr_fast *fa = ob->fast;
     vlr_f8 small = fa->f8, large = fa->f8;
     for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++) {
-            small.nm[a][b] = ldexpf(fa->f8.nm[a][b], -64);
-            large.nm[a][b] = ldexpf(fa->f8.nm[a][b], 50);
-        }
+        for (int b = 0; b < 3; b++)
+            for (int l = 0; l < 8; l++) {
+                small.nm[a][b][l] = ldexpf(fa->f8.nm[a][b][l], -64);
+                large.nm[a][b][l] = ldexpf(fa->f8.nm[a][b][l], 50);
+            }
     int seen = 0;
     for (int j = 0; j < H; j++)
         for (int i = 0; i < W; i++) {
