@@ -588,10 +588,12 @@ DVR8 static void shade8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc
             /* a zero normal's lane (N 0 there) gets no specular term:
              * 0^0 would give one */
             __m256 spec = _mm256_and_ps(
-                _mm256_mul_ps(_mm256_loadu_ps(o->ksp), power_ps(_mm256_max_ps(nh, zero), o->ne)), lit);
-            for (int i = 0; i < 3; i++)
-                col[i] = _mm256_fmadd_ps(_mm256_loadu_ps(o->rgb[l][i]),
-                                         _mm256_fmadd_ps(diff, _mm256_loadu_ps(o->c[i]), spec), col[i]);
+                _mm256_mul_ps(_mm256_loadu_ps(o->ksp), power_ps(_mm256_max_ps(nh, zero), o->ne)),
+                lit);
+            for (int i = 0; i < 3; i++) {
+                __m256 lit_col = _mm256_fmadd_ps(diff, _mm256_loadu_ps(o->c[i]), spec);
+                col[i] = _mm256_fmadd_ps(_mm256_loadu_ps(o->rgb[l][i]), lit_col, col[i]);
+            }
         }
     }
     for (int i = 0; i < 3; i++) {
