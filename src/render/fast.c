@@ -1732,9 +1732,11 @@ static int mip_march(const vlr_ctx *c, const vlr_obj *ob, const fray *fr, long k
         (f->nn ? mip_f32_nn : mip_f32)(fa, fr, f->f32, k, ts, &m);
     if (m.ktop < 0)
         return 0;
-    for (int i = 1; i <= 4; i++)   /* fields of one node (R, G and B, often) one call */
-        fv[i] = i > 1 && f->field[i] == f->field[i - 1] ? fv[i - 1]
-                                                         : vlp_fast_node(f, f->field[i], m.vtop);
+    /* fields of one node one call (R, G and B, often; R the opacity's node,
+     * whose value at the pick is m.top: MIP 512^2 1% faster) */
+    fv[0] = m.top;
+    for (int i = 1; i <= 4; i++)
+        fv[i] = f->field[i] == f->field[i - 1] ? fv[i - 1] : vlp_fast_node(f, f->field[i], m.vtop);
     vlr_shade_ambient(c, ob, fv, col);
     *best = m.top;
     *tbest = t0 + ((double)m.ktop + 0.5) * ob->step;
