@@ -856,6 +856,9 @@ static void test_mip(void **state)
     (void)state;
     check(SCENE(.name = "mip", .mip = 1));
     check(SCENE(.name = "mip zoomed 4x", .mip = 1, .zoom = 4));
+    check(SCENE(.name = "mip step 0.3", .mip = 1, .step = 0.3, .xform = XF_ROTATED));
+    check(SCENE(.name = "mip step 2.5", .mip = 1, .step = 2.5, .xform = XF_MIRRORED));
+    check(SCENE(.name = "mip normalised, flipped axis", .mip = 1, .normalise = 1, .xform = XF_FLIPAXIS));
     check(SCENE(.name = "mip super-sampled", .mip = 1, .ss = 2));
     check(SCENE(.name = "mip flat at the top", .mip = 1, .map = 3));
     check(SCENE(.name = "mip flat at the top, rotated", .mip = 1, .map = 3,
