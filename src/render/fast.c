@@ -1577,7 +1577,7 @@ static void mip8_march(const vlr_fast *fa, const fray *fr, long k, double ts, fm
     double ks = floor(ts);
     int seeded = ks >= (double)k && ks < (double)fr->n;
     float v;
-    if (sc.cm) {
+    if (sc.cm && fr->n <= INT32_MAX) {   /* its lanes hold 32-bit sample indices */
         m->ktop = vlr_mip_cells(&sc, k, fr->n, seeded ? (long)ks : -1, &m->fv);
         k = fr->n;
     } else if (seeded && vlr_scan_max(&sc, (long)ks, 1, -INFINITY, &v) == 0 &&

@@ -236,7 +236,7 @@ int vlr_scan_max(const vlr_scan *sc, long k, int valid, float above, float *vmax
  * its value in *fv), or -1 when no sample is visible.  The group of
  * eight holding sample seed (-1: none; where a nearby ray found its
  * pick) is evaluated first, so that the groups whose cells cannot beat
- * it are never evaluated. */
+ * it are never evaluated.  n <= INT32_MAX. */
 long vlr_mip_cells(const vlr_scan *sc, long k, long n, long seed, float *fv);
 
 /* Of the `valid` DVR samples k .. k + valid - 1: bit j clear when sample
