@@ -355,6 +355,7 @@ __attribute__((target("avx2,fma"))) long vlr_mip_cells(const vlr_scan *sc, long 
     const int *cm = (const int *)(const void *)sc->cm;
     mip_best in_order = {_mm256_set1_ps(-INFINITY), _mm256_set1_epi32(-1)}, first = in_order;
     int T = sc->tvis, gs = seed >= k && seed < k + 8 * MIP_CHUNK ? (int)((seed - k) / 8) : -1;
+    float seed_top = -INFINITY;   /* the seed's group's greatest */
     for (long s0 = k; s0 < n; s0 += 8 * MIP_CHUNK) {
         int gmax[MIP_CHUNK], ng = n - s0 < 8 * MIP_CHUNK ? (int)((n - s0 + 7) / 8) : MIP_CHUNK;
         __m256i off[MIP_CHUNK];
@@ -376,12 +377,15 @@ __attribute__((target("avx2,fma"))) long vlr_mip_cells(const vlr_scan *sc, long 
              * as high after it (one before it is found in order) */
             long at;
             mip_group(sc, off, t, gs, k + 8 * gs, n, &first);
-            T = cells_below(sc, float_below(mip_first(&first, &at)));
+            seed_top = mip_first(&first, &at);
+            T = cells_below(sc, float_below(seed_top));
         }
         for (int g = 0; g < ng; g++)
             if (gmax[g] > T && !(s0 == k && g == gs))
                 mip_group(sc, off, t, g, s0 + 8 * g, n, &in_order);
-        T = cells_below(sc, _mm256_cvtss_f32(hmax8(in_order.v)));
+        /* for the chunks after: both bests lie before them, so a sample
+         * of theirs as high cannot be the pick either */
+        T = cells_below(sc, fmaxf(_mm256_cvtss_f32(hmax8(in_order.v)), seed_top));
     }
     long at, at1;
     float top = mip_first(&in_order, &at), top1 = mip_first(&first, &at1);
