@@ -1349,16 +1349,6 @@ static inline void shade(fdvr *p, const fsample *fs, double v, long k, float kk)
     add_colour(p, kk, col);
 }
 
-/* The scan's ray part. */
-static void scan_ray(const vlr_fast *fa, const fray *fr, vlr_scan *sc)
-{
-    *sc = fa->scan;
-    for (int a = 0; a < 3; a++) {
-        sc->xs[a] = (float)fr->xs[a];
-        sc->xd[a] = (float)fr->xd[a];
-    }
-}
-
 /* A ray of the float DVR: its shading terms (a shadow ray has none). */
 static void dvr8_ray(fdvr *p)
 {
@@ -1410,7 +1400,7 @@ static void dvr8_march(fdvr *p, long k)
     const vlr_fast *fa = p->ob->fast;
     const vlp_fast *f = fa->pf;
     const fray *fr = p->fr;
-    scan_ray(fa, fr, &p->scan);
+    vlr_scan_ray(fa, fr, &p->scan);
     dvr8_ray(p);
     /* a cell that is not clear lies in a block that is not transparent
      * (its bound takes the cell's voxels): no leap from the walk's end */
@@ -1475,7 +1465,7 @@ static void dvr8_march(fdvr *p, long k)
         const fray *fr = p->fr;                                                         \
         int simd = !nn && fa->simd_dvr;                                                 \
         if (simd)                                                                       \
-            scan_ray(fa, fr, &p->scan);                                                 \
+            vlr_scan_ray(fa, fr, &p->scan);                                             \
         long done = k;   /* the scan has taken the samples before it */                 \
         fwalk w;                                                                        \
         walk_init(&w, fa, fr, k);                                                       \
@@ -1573,7 +1563,7 @@ static void mip8_march(const vlr_fast *fa, const fray *fr, long k, double ts, fm
     const vlp_fast *f = fa->pf;
     vlr_scan sc;
     int level = 0;   /* as the walk's */
-    scan_ray(fa, fr, &sc);
+    vlr_scan_ray(fa, fr, &sc);
     double ks = floor(ts);
     int seeded = ks >= (double)k && ks < (double)fr->n;
     float v;
@@ -1670,7 +1660,7 @@ static void mip8_march(const vlr_fast *fa, const fray *fr, long k, double ts, fm
         vlr_scan sc;                                                                    \
         int simd = !nn && fa->simd_mip;                                                 \
         if (simd)                                                                       \
-            scan_ray(fa, fr, &sc);                                                      \
+            vlr_scan_ray(fa, fr, &sc);                                                  \
         fwalk w;                                                                        \
         int level = 0;   /* the highest level the maximum has reached: lthr rises \
                             with l and the maximum only rises, so it only rises */   \

@@ -12,8 +12,9 @@
  * fast.c), so every sample it keeps is then evaluated in double exactly
  * as before.  It runs on trilinear data of at most VLR_SIMD_DIM voxels
  * per axis (float positions are exact enough there for delta to hold).
- * The float paths (vlr_dvr8, vlr_scan_max) are not filters: their
- * results are used as they are, within 1/255 of the double ones.
+ * The float paths (vlr_dvr8, vlr_scan_max, vlr_mip_cells) are not
+ * filters: their results are used as they are, within 1/255 of the
+ * double ones.
  */
 #ifndef VLR_FAST_H
 #define VLR_FAST_H
@@ -117,15 +118,15 @@ typedef struct fshade {
 
 #define VLR_F8_KNOTS 8
 
+/* One value in each of eight lanes: an operand of the float DVR's lane
+ * by lane arithmetic as it lies, not broadcast at each use (DVR 512^2 on
+ * one thread 1.8% faster). */
+typedef float vlr_lanes[8];
+
 /* What the float DVR of an object keeps (fast.c makes it once, with its
  * fast path): the opacity as pieces, from knot i on ka[i] + (v - kx[i])
  * ks[i] (a ramp's: model/mapping.c), below the first knot `below`, at and
  * above the last `above`; and the constant shading terms. */
-/* One value in each of eight lanes: an operand of the float DVR's lane
- * by lane arithmetic as it lies, not broadcast at each use (DVR 512^2 on
- * one thread 1.4% faster). */
-typedef float vlr_lanes[8];
-
 typedef struct vlr_f8 {
     float kx[VLR_F8_KNOTS], ka[VLR_F8_KNOTS], ks[VLR_F8_KNOTS];
     int nk;
@@ -213,6 +214,17 @@ typedef struct vlr_fast {
     double view_xd[3], view_inv[3];   /* shading terms, sample step and its inverse,
                                          made once a frame */
 } vlr_fast;
+
+/* The scan of ray line fr through fa's object: the object part and the
+ * line's, in float. */
+static inline void vlr_scan_ray(const vlr_fast *fa, const fray *fr, vlr_scan *sc)
+{
+    *sc = fa->scan;
+    for (int a = 0; a < 3; a++) {
+        sc->xs[a] = (float)fr->xs[a];
+        sc->xd[a] = (float)fr->xd[a];
+    }
+}
 
 /* Of the `valid` MIP samples k .. k + valid - 1 (the rest of the eight
  * lie past the ray's end): bit j set when sample k + j may be the pick,

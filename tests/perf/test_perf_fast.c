@@ -466,11 +466,8 @@ static int dvr8_ray(const vlr_obj *ob, const vlr_f8 *o, const vlr_ray *r, float 
     rgb[0] = rgb[1] = rgb[2] = *acc = 0;
     if (!w.live)
         return 0;
-    vlr_scan sc = fa->scan;
-    for (int a = 0; a < 3; a++) {
-        sc.xs[a] = (float)w.fr.xs[a];
-        sc.xd[a] = (float)w.fr.xd[a];
-    }
+    vlr_scan sc;
+    vlr_scan_ray(fa, &w.fr, &sc);
     for (long k = w.k; k < w.fr.n; k += 8) {
         float kk[8];
         unsigned edge;
@@ -774,8 +771,9 @@ static void test_dvr_lit(void **state)
     check(SCENE(.name = "dvr lit, flipped axis, perspective", .xform = XF_FLIPAXIS, .persp = 1));
     check(SCENE(.name = "dvr lit, nearest", .nearest = 1, .xform = XF_ROTATED));
     check(SCENE(.name = "dvr lit, step 0.7", .step = 0.7, .xform = XF_MIRRORED));
-    /* normals far from unit length in float: the float DVR's exact form
-     * (1 / sqrt where the estimate cannot serve) */
+    /* far from unit sizes: the float DVR's normal matrix scaled (its
+     * squared normals would leave a float's range), and orthographic
+     * rays that start near a tiny scene */
     check(SCENE(.name = "dvr lit, the world 1e20 times larger", .world = 1e20, .lean = 1));
     check(SCENE(.name = "dvr lit, the world 1e-20 times as large", .world = 1e-20, .lean = 1));
 }
