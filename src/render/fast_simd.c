@@ -311,14 +311,14 @@ typedef struct mip_best {
     __m256i at;
 } mip_best;
 
-/* Group g of a chunk (its first sample s, of samples up to n - 1) into b. */
+/* The group of eight from sample s (of samples up to n - 1), placed at
+ * off and t, into b. */
 __attribute__((target("avx2,fma"))) static inline __attribute__((always_inline)) void
-mip_group(const vlr_scan *sc, const __m256i *off, __m256 (*t)[3], int g, long s, long n,
-          mip_best *b)
+mip_group(const vlr_scan *sc, __m256i off, const __m256 t[3], long s, long n, mip_best *b)
 {
     place8 pl;
-    pl.off = off[g];
-    memcpy(pl.t, t[g], sizeof pl.t);
+    pl.off = off;
+    memcpy(pl.t, t, sizeof pl.t);
     __m256 v = live_only(placed_values(sc, &pl, 0), lanes_left(s, n));
     __m256 above = _mm256_cmp_ps(v, b->v, _CMP_GT_OQ);
     __m256i at = _mm256_add_epi32(_mm256_set1_epi32((int)s),
@@ -376,13 +376,13 @@ __attribute__((target("avx2,fma"))) long vlr_mip_cells(const vlr_scan *sc, long 
             /* no other sample below its greatest can be the pick, nor one
              * as high after it (one before it is found in order) */
             long at;
-            mip_group(sc, off, t, gs, k + 8 * gs, n, &first);
+            mip_group(sc, off[gs], t[gs], k + 8 * gs, n, &first);
             seed_top = mip_first(&first, &at);
             T = cells_below(sc, float_below(seed_top));
         }
         for (int g = 0; g < ng; g++)
             if (gmax[g] > T && !(s0 == k && g == gs))
-                mip_group(sc, off, t, g, s0 + 8 * g, n, &in_order);
+                mip_group(sc, off[g], t[g], s0 + 8 * g, n, &in_order);
         /* for the chunks after: both bests lie before them, so a sample
          * of theirs as high cannot be the pick either */
         T = cells_below(sc, fmaxf(_mm256_cvtss_f32(hmax8(in_order.v)), seed_top));
