@@ -106,10 +106,7 @@
  * made once for fray_narrow and fshade_init (no faster); the colours of
  * a ray's inner samples made eight at a time across its calls of eight,
  * the lanes packed in registers (no faster; 20% slower where the shading
- * was not inlined); the voxels of the scans and the gradient read by
- * scalar loads set as lanes instead of gathers, which take 14 cycles for
- * eight on AMD Zen 4 against 6 (MIP 512^2 2%, DVR under 1% faster: not
- * worth the bet on other processors); vlr_dvr8's reconstruction forced
+ * was not inlined); vlr_dvr8's reconstruction forced
  * inline (DVR 2.5%, MIP 4.5% slower); the gradient's row offsets kept
  * with the object instead of made each call (no faster); a lone object's
  * batches of rays run across a row of blocks, four blocks' rays at a

@@ -4,11 +4,15 @@
  * tested at once, in float (MIP: against the maximum; DVR: against the
  * first transparent gap).
  *
- * The voxels are gathered with 32-bit loads at each corner's offset: for
+ * The voxels are read with 32-bit loads at each corner's offset: for
  * uint8 data one load holds a corner and its neighbour along x (the next
  * byte), so four loads serve the eight corners (the voxels, the dataset's
  * own or a copy, have VLP_FAST_PAD readable bytes after them, so a load
- * at the last voxel stays inside: model/fast.h).
+ * at the last voxel stays inside: model/fast.h).  A vector's lanes are
+ * loaded one by one (words8, words4), not by the AVX2 gathers: on AMD
+ * Zen those are microcoded, 14 cycles for eight against 6, and Intel's
+ * microcode against Gather Data Sampling slowed them too (MIP 512^2 one
+ * thread 27.9 -> 26.2 ms, DVR 11.0 -> 10.65 ms; two threads 8% and 3%).
  * Compiled for AVX2 through function attributes; fast.c calls these only
  * when vlr_simd_ok() says the processor has it.
  *
@@ -18,20 +22,20 @@
  * and add are fused on either side, and on x86-64, whose doubles are SSE2
  * (not x87's wider registers): the lanes' results are then the scalar
  * results bit for bit (tests/perf compares the images, bytes and floats,
- * with VL_NOFAST=simd).  Its twelve gathers read, for each sample, the 32
+ * with VL_NOFAST=simd).  Its twelve rows of loads read, for each sample, the 32
  * voxels of the gradient as rows of four bytes starting a voxel before
  * the cell along x.
  *
  * vlr_dvr8 is the same lean DVR in float for eight consecutive samples:
  * their values and opacities (the transfer function's pieces), their
  * weights front to back (a prefix product of the transparencies), and
- * the colours of those in inner cells from the same twelve gathers eight
+ * the colours of those in inner cells from the same twelve rows eight
  * lanes wide, four of them its values' own (fused multiply-adds allowed:
  * its results are held to 1/255, not to the doubles' bits).
  * vlr_scan_max gives a MIP ray's first sample of the greatest float
  * value among a run of samples, vlr_mip_cells along a whole ray, each
- * group of eight first bounded by its cells' greatest voxels (one
- * 32-bit gather of a table of them) and evaluated only where it may
+ * group of eight first bounded by its cells' greatest voxels (a byte a
+ * sample of a table of them) and evaluated only where it may
  * beat the greatest so far.  vlr_walk_clear and vlr_solo_way4 place
  * samples and make rays' ways in doubles, four lanes with the scalar
  * operations each, so the same bits (tests/perf checks both lane by
@@ -63,6 +67,37 @@ typedef struct place8 {
                                      (0, 1), (1, 1), from x - 1 where x > 0 */
 } place8;
 
+/* For each of the n displacements d[r], the eight 32-bit words at
+ * elements off + d[r] of `size` bytes from b, into g[r]. */
+__attribute__((target("avx2"))) static inline __attribute__((always_inline)) void
+words8(const void *b, int size, __m256i off, const int *d, int n, __m256i *g)
+{
+    int o[8];
+    _mm256_storeu_si256((__m256i *)(void *)o, off);
+    for (int r = 0; r < n; r++) {
+        const unsigned char *p = (const unsigned char *)b + (ptrdiff_t)d[r] * size;
+        int w[8];
+        for (int i = 0; i < 8; i++)
+            memcpy(&w[i], p + (ptrdiff_t)o[i] * size, sizeof w[i]);
+        g[r] = _mm256_setr_epi32(w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]);
+    }
+}
+
+/* words8 for four lanes of bytes. */
+__attribute__((target("avx2"))) static inline __attribute__((always_inline)) void
+words4(const void *b, __m128i off, const int *d, int n, __m128i *g)
+{
+    int o[4];
+    _mm_storeu_si128((__m128i *)(void *)o, off);
+    for (int r = 0; r < n; r++) {
+        const unsigned char *p = (const unsigned char *)b + d[r];
+        int w[4];
+        for (int i = 0; i < 4; i++)
+            memcpy(&w[i], p + o[i], sizeof w[i]);
+        g[r] = _mm_setr_epi32(w[0], w[1], w[2], w[3]);
+    }
+}
+
 __attribute__((target("avx2,fma"))) static void place8_at(const vlr_scan *sc, const __m256 p[3],
                                                           place8 *pl)
 {
@@ -82,25 +117,22 @@ trilinear8(const vlr_scan *sc, place8 *pl, int back)
 {
     __m256i off = pl->off;
     const __m256 *t = pl->t;
-    __m256i dy = _mm256_set1_epi32(sc->dn[1]), dz = _mm256_set1_epi32(sc->dn[2]);
+    int dx = sc->dn[0], dy = sc->dn[1], dz = sc->dn[2];
     __m256 c000, c100, c010, c110, c001, c101, c011, c111;
     if (sc->u8) {
         /* back: each row read from the voxel before the cell's where
          * there is one (x > 0), as gradient8 reads its rows: it takes
          * these four (the volume's 1-voxel shift is a lane's 8-bit one) */
-        const int *b = (const int *)(const void *)sc->u8;
+        const int d[4] = {0, dy, dz, dy + dz};
         __m256i m = _mm256_set1_epi32(0xff), s0 = _mm256_setzero_si256();
-        __m256i s1 = _mm256_set1_epi32(8 * sc->dn[0]), *g = pl->row;
+        __m256i s1 = _mm256_set1_epi32(8 * dx), *g = pl->row;
         if (back) {
             __m256i x = _mm256_cmpgt_epi32(pl->i[0], _mm256_setzero_si256());
             off = _mm256_add_epi32(off, x);
             s0 = _mm256_and_si256(x, _mm256_set1_epi32(8));
             s1 = _mm256_add_epi32(s1, s0);
         }
-        g[0] = _mm256_i32gather_epi32(b, off, 1);
-        g[1] = _mm256_i32gather_epi32(b, _mm256_add_epi32(off, dy), 1);
-        g[2] = _mm256_i32gather_epi32(b, _mm256_add_epi32(off, dz), 1);
-        g[3] = _mm256_i32gather_epi32(b, _mm256_add_epi32(_mm256_add_epi32(off, dy), dz), 1);
+        words8(sc->u8, 1, off, d, 4, g);
         c000 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srlv_epi32(g[0], s0), m));
         c100 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srlv_epi32(g[0], s1), m));
         c010 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srlv_epi32(g[1], s0), m));
@@ -110,18 +142,13 @@ trilinear8(const vlr_scan *sc, place8 *pl, int back)
         c011 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srlv_epi32(g[3], s0), m));
         c111 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srlv_epi32(g[3], s1), m));
     } else {
-        const float *b = sc->f32;
-        __m256i dx = _mm256_set1_epi32(sc->dn[0]);
-        __m256i o10 = _mm256_add_epi32(off, dy), o01 = _mm256_add_epi32(off, dz);
-        __m256i o11 = _mm256_add_epi32(o10, dz);
-        c000 = _mm256_i32gather_ps(b, off, 4);
-        c100 = _mm256_i32gather_ps(b, _mm256_add_epi32(off, dx), 4);
-        c010 = _mm256_i32gather_ps(b, o10, 4);
-        c110 = _mm256_i32gather_ps(b, _mm256_add_epi32(o10, dx), 4);
-        c001 = _mm256_i32gather_ps(b, o01, 4);
-        c101 = _mm256_i32gather_ps(b, _mm256_add_epi32(o01, dx), 4);
-        c011 = _mm256_i32gather_ps(b, o11, 4);
-        c111 = _mm256_i32gather_ps(b, _mm256_add_epi32(o11, dx), 4);
+        const int d[8] = {0, dx, dy, dy + dx, dz, dz + dx, dy + dz, dy + dz + dx};
+        __m256i c[8];
+        words8(sc->f32, (int)sizeof(float), off, d, 8, c);
+        c000 = _mm256_castsi256_ps(c[0]), c100 = _mm256_castsi256_ps(c[1]);
+        c010 = _mm256_castsi256_ps(c[2]), c110 = _mm256_castsi256_ps(c[3]);
+        c001 = _mm256_castsi256_ps(c[4]), c101 = _mm256_castsi256_ps(c[5]);
+        c011 = _mm256_castsi256_ps(c[6]), c111 = _mm256_castsi256_ps(c[7]);
     }
     __m256 c00 = _mm256_fmadd_ps(_mm256_sub_ps(c100, c000), t[0], c000);
     __m256 c10 = _mm256_fmadd_ps(_mm256_sub_ps(c110, c010), t[0], c010);
@@ -327,6 +354,16 @@ mip_group(const vlr_scan *sc, __m256i off, const __m256 t[3], long s, long n, mi
     b->at = _mm256_blendv_epi8(b->at, at, _mm256_castps_si256(above));
 }
 
+/* The cells' greatest voxels at offsets off. */
+__attribute__((target("avx2,fma"))) static inline __attribute__((always_inline)) __m256i
+cells8(const vlr_scan *sc, __m256i off)
+{
+    int o[8];
+    _mm256_storeu_si256((__m256i *)(void *)o, off);
+    const uint8_t *c = sc->cm;
+    return _mm256_setr_epi32(c[o[0]], c[o[1]], c[o[2]], c[o[3]], c[o[4]], c[o[5]], c[o[6]], c[o[7]]);
+}
+
 /* b's greatest (-inf: none) and its first sample. */
 __attribute__((target("avx2,fma"))) static float mip_first(const mip_best *b, long *at)
 {
@@ -352,7 +389,6 @@ __attribute__((target("avx2,fma"))) static float mip_first(const mip_best *b, lo
 __attribute__((target("avx2,fma"))) long vlr_mip_cells(const vlr_scan *sc, long k, long n,
                                                        long seed, float *fv)
 {
-    const int *cm = (const int *)(const void *)sc->cm;
     mip_best in_order = {_mm256_set1_ps(-INFINITY), _mm256_set1_epi32(-1)}, first = in_order;
     int T = sc->tvis, gs = seed >= k && seed < k + 8 * MIP_CHUNK ? (int)((seed - k) / 8) : -1;
     float seed_top = -INFINITY;   /* the seed's group's greatest */
@@ -364,8 +400,7 @@ __attribute__((target("avx2,fma"))) long vlr_mip_cells(const vlr_scan *sc, long 
             place8 pl;
             long s = s0 + 8 * g;
             place_samples(sc, s, &pl);
-            __m256i c = _mm256_i32gather_epi32(cm, pl.off, 1);
-            c = _mm256_and_si256(c, _mm256_set1_epi32(0xff));
+            __m256i c = cells8(sc, pl.off);
             c = _mm256_and_si256(c, _mm256_castps_si256(live8(lanes_left(s, n))));
             ACROSS8(max, c);
             gmax[g] = _mm256_cvtsi256_si32(c);
@@ -415,8 +450,8 @@ __attribute__((target("avx2,fma"))) unsigned vlr_scan8_out(const vlr_scan *sc, l
 /* The gradient of a sample in an inner cell (fast.c's GRADIENT: per axis,
  * four rows of the cell's corners, each u (p[s] - p[-s]) + t (p[2s] -
  * p[0]), blended across the other two axes) reads twelve rows of four
- * voxels, x - 1 .. x + 2 of the cell's first voxel: one 32-bit gather
- * each, the voxels its bytes 0 .. 3.  Rows 0 .. 7 are y = (r & 3) - 1 at
+ * voxels, x - 1 .. x + 2 of the cell's first voxel: one 32-bit load a
+ * lane each, the voxels its bytes 0 .. 3.  Rows 0 .. 7 are y = (r & 3) - 1 at
  * z = r >> 2; rows 8, 9 z = -1 and 10, 11 z = 2, at y = 0, 1: the (y, z)
  * offsets below.  Both widths (vlr_shade4's doubles, vlr_dvr8's floats)
  * take these tables. */
@@ -515,13 +550,14 @@ DVR8 static inline __m256 blend_ps(__m256 a, __m256 d, __m256 b, __m256 c, const
  * left out. */
 DVR8 static void gradient8(const vlr_scan *sc, const place8 *pl, __m256i off, __m256 grad[3])
 {
-    const int *b = (const int *)(const void *)(sc->u8 - 1);
-    __m256i g[12];
-#pragma GCC unroll 12
-    for (int r = 0; r < 12; r++)
-        if (r != 1 && r != 2 && r != 5 && r != 6)   /* the cell's own four: trilinear8's */
-            g[r] = _mm256_i32gather_epi32(
-                b, _mm256_add_epi32(off, _mm256_set1_epi32(grad_row[r][0] * sc->st[1] + grad_row[r][1] * sc->st[2])), 1);
+    static const int other[8] = {0, 3, 4, 7, 8, 9, 10, 11};   /* the cell's own four: trilinear8's */
+    __m256i g[12], h[8];
+    int d[8];
+    for (int r = 0; r < 8; r++)
+        d[r] = grad_row[other[r]][0] * sc->st[1] + grad_row[other[r]][1] * sc->st[2];
+    words8(sc->u8 - 1, 1, off, d, 8, h);
+    for (int r = 0; r < 8; r++)
+        g[other[r]] = h[r];
     g[1] = pl->row[0], g[2] = pl->row[1], g[5] = pl->row[2], g[6] = pl->row[3];
     /* the weights t read where they lie: a copy of them, which the
      * compiler made by halves and read whole (stores not forwarded),
@@ -921,12 +957,11 @@ SHADE4 static inline __m256d dot_pd(const __m256d a[3], const double b[3])
  * and differences of grad_row and grad_diff, in its operations' order. */
 SHADE4 static void gradient4(const vlp_fast *f, __m128i off, const __m256d t[3], __m256d grad[3])
 {
-    const int *b = (const int *)(const void *)(f->u8 - 1);
-    int sy = (int)f->st[1], sz = (int)f->st[2];   /* along x: 1 */
+    int sy = (int)f->st[1], sz = (int)f->st[2], d[12];   /* along x: 1 */
     __m128i g[12];
-#pragma GCC unroll 12
     for (int r = 0; r < 12; r++)
-        g[r] = _mm_i32gather_epi32(b, _mm_add_epi32(off, _mm_set1_epi32(grad_row[r][0] * sy + grad_row[r][1] * sz)), 1);
+        d[r] = grad_row[r][0] * sy + grad_row[r][1] * sz;
+    words4(f->u8 - 1, off, d, 12, g);
     __m256d u[3];
     for (int a = 0; a < 3; a++)
         u[a] = _mm256_sub_pd(_mm256_set1_pd(1), t[a]);
