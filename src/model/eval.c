@@ -238,6 +238,20 @@ int vlp_eval_world(vlp_sample *s, const vls_object *o, const double x[3], int ne
 
 static inline __attribute__((always_inline)) void call_function(vlp_sample *s, const vlp_op *op);
 
+/* Whether the ops of list are one field function and then transfer
+ * functions only (the usual implicit surface: F by a function, O a table
+ * of F), which eval_line_lean runs with the function's context set once
+ * a line. */
+static int function_then_maps(const vlp_op *ops, const vlp_oplist *l)
+{
+    if (l->n < 1 || ops[l->op[0]].kind != VLP_FUNCTION)
+        return 0;
+    for (int j = 1; j < l->n; j++)
+        if (ops[l->op[j]].kind != VLP_MAP)
+            return 0;
+    return 1;
+}
+
 /* vlp_eval_line for an object only scaled and moved and not deformed:
  * the loop of eval_world less what does not change along the line.  The
  * callback context (place and sample) is set once for the line instead of
@@ -247,19 +261,32 @@ static inline __attribute__((always_inline)) void call_function(vlp_sample *s, c
  * every callback starts with its caller's flag; a sample resets only what
  * its ops may change, and a field function's p and mask are forgotten
  * when it returns, as exec_function gives back its caller's.
- * Figure 8.3, one thread: 1448 -> 1244 ms a frame. */
-static int eval_line_lean(vlp_sample *s, const vls_object *o, const vlp_line *ln, long *i)
+ * Figure 8.3, one thread: 1448 -> 1244 ms a frame.  With fn_maps (the ops
+ * one field function and then transfer functions: function_then_maps),
+ * the function's mask, p and op index are set once for the line, as no
+ * other op reads them, and the ops are not dispatched at each sample
+ * (its filter is set at each call: the function may change it):
+ * 1244 -> 1193 ms. */
+static inline __attribute__((always_inline)) int line_lean(vlp_sample *s, const vls_object *o,
+                                                          const vlp_line *ln, long *i, int fn_maps)
 {
     const vlp_analysis *an = o->an;
     const vlp_op *ops = o->ops;
     const int *list = an->first_ops.op, n = an->first_ops.n;
+    const vlp_op *fn = fn_maps ? &ops[list[0]] : NULL;
     int hit = 0;
     long k;
     vla_thread saved;
+    vlvector p;
     sample_init(s, o);
     memcpy(&saved, &vla_tls, sizeof saved);
     vla_tls.place = VLA_FIELDFN;
     vla_tls.sample = s;
+    if (fn_maps) {
+        s->pc = list[0];
+        s->allowed = fn->fields;
+        s->fnp = p;
+    }
     for (k = *i;; k++) {
         double t = ln->t0 + ((double)k + 0.5) * ln->h, x[3], q[3];
         if (!(t < ln->t1))
@@ -271,15 +298,26 @@ static int eval_line_lean(vlp_sample *s, const vls_object *o, const vlp_line *ln
         place(s, x, q);
         restart(s);
         s->kid_valid = 0;
-        for (int j = 0; j < n; j++) {
-            const vlp_op *op = &ops[s->pc = list[j]];
-            if (op->kind == VLP_FUNCTION) {
-                call_function(s, op);
-                vla_tls.error = saved.error;
-                s->allowed = 0;
-                s->fnp = NULL;
-            } else {
-                exec_op(s, op);
+        if (fn_maps) {
+            vl_v3_copy(p, s->p);
+            s->filter = fn->filter;
+            fn->fn(p, fn->misc);
+            vla_tls.error = saved.error;
+            for (int j = 1; j < n; j++) {
+                const vlp_op *op = &ops[list[j]];
+                vlp_set(s, op->fields, vlp_map_value(op->map, op->j, s->f[op->src]));
+            }
+        } else {
+            for (int j = 0; j < n; j++) {
+                const vlp_op *op = &ops[s->pc = list[j]];
+                if (op->kind == VLP_FUNCTION) {
+                    call_function(s, op);
+                    vla_tls.error = saved.error;
+                    s->allowed = 0;
+                    s->fnp = NULL;
+                } else {
+                    exec_op(s, op);
+                }
             }
         }
         if (s->f[0] > 0) {
@@ -287,9 +325,20 @@ static int eval_line_lean(vlp_sample *s, const vls_object *o, const vlp_line *ln
             break;
         }
     }
+    if (fn_maps)
+        s->pc = list[n - 1];   /* the last op run, as eval_world leaves it */
+    s->allowed = 0;
+    s->fnp = NULL;
     memcpy(&vla_tls, &saved, sizeof saved);
     *i = k;
     return hit;
+}
+
+static int eval_line_lean(vlp_sample *s, const vls_object *o, const vlp_line *ln, long *i)
+{
+    if (function_then_maps(o->ops, &o->an->first_ops))
+        return line_lean(s, o, ln, i, 1);
+    return line_lean(s, o, ln, i, 0);
 }
 
 int vlp_eval_line(vlp_sample *s, const vls_object *o, const vlp_line *ln, int need, long *i)

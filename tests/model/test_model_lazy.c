@@ -324,6 +324,17 @@ static void line_ds(vlvector p, void *misc)
         vlDataset(VL_F, *(vlint *)misc, VL_FALSE);
 }
 
+/* F from the dataset with the filter the call starts with (its op's:
+ * linear), then nearest, which the next call must not inherit. */
+static void line_filter(vlvector p, void *misc)
+{
+    (void)p;
+    if (vlError() != caller_flag)
+        atomic_fetch_add(&n_flag_seen, 1);
+    vlDataset(VL_F, *(vlint *)misc, VL_FALSE);
+    vlInterpolationType(VL_NN, 0, 0);
+}
+
 /* Samples next .. end - 1 of ln are empty or transparent to vlp_eval_world. */
 static void transparent(const vls_object *o, const vlp_line *ln, long next, long end)
 {
@@ -472,6 +483,20 @@ static void test_line(void **state)
     push(b.o, VLP_ESTIMATE_NORMAL, 0);
     op = push(b.o, VLP_FUNCTION, VL_O);
     op->fn = line_gap;
+    line_check(&b, &ln, 3);
+
+    /* one field function and then maps (the lean loop's own shape):
+     * F = line_filter, KA = ramp(F), O = ramp(KA), G = 0.25 */
+    line_bench(&b);
+    op = push(b.o, VLP_FUNCTION, VL_F);
+    op->fn = line_filter;
+    op->misc = &id;
+    op = push(b.o, VLP_MAP, VL_KA);
+    op->map = b.ramp, op->src = 9, op->j = 0;
+    op = push(b.o, VLP_MAP, VL_O);
+    op->map = b.ramp, op->src = 4, op->j = 0;
+    op = push(b.o, VLP_SET, VL_G);
+    op->c = 0.25;
     line_check(&b, &ln, 3);
 
     assert_int_equal(atomic_load(&n_flag_seen), 0);
