@@ -354,14 +354,27 @@ mip_group(const vlr_scan *sc, __m256i off, const __m256 t[3], long s, long n, mi
     b->at = _mm256_blendv_epi8(b->at, at, _mm256_castps_si256(above));
 }
 
-/* The cells' greatest voxels at offsets off. */
-__attribute__((target("avx2,fma"))) static inline __attribute__((always_inline)) __m256i
-cells8(const vlr_scan *sc, __m256i off)
+/* The greatest of the cells' greatest voxels at offsets off, of the
+ * first `valid` lanes: the bytes set in a vector, whose greatest is
+ * 0xffff less the least of their complements (phminposuw). */
+__attribute__((target("avx2,fma"))) static inline __attribute__((always_inline)) int
+cells_max8(const vlr_scan *sc, __m256i off, int valid)
 {
     int o[8];
     _mm256_storeu_si256((__m256i *)(void *)o, off);
     const uint8_t *c = sc->cm;
-    return _mm256_setr_epi32(c[o[0]], c[o[1]], c[o[2]], c[o[3]], c[o[4]], c[o[5]], c[o[6]], c[o[7]]);
+    __m128i b = _mm_cvtsi32_si128(c[o[0]]);
+    b = _mm_insert_epi8(b, c[o[1]], 1);
+    b = _mm_insert_epi8(b, c[o[2]], 2);
+    b = _mm_insert_epi8(b, c[o[3]], 3);
+    b = _mm_insert_epi8(b, c[o[4]], 4);
+    b = _mm_insert_epi8(b, c[o[5]], 5);
+    b = _mm_insert_epi8(b, c[o[6]], 6);
+    b = _mm_insert_epi8(b, c[o[7]], 7);
+    if (valid < 8)
+        b = _mm_and_si128(b, _mm_cvtsi64_si128((long long)((1ull << 8 * valid) - 1)));
+    __m128i w = _mm_xor_si128(_mm_cvtepu8_epi16(b), _mm_set1_epi16(-1));
+    return 0xffff - _mm_extract_epi16(_mm_minpos_epu16(w), 0);
 }
 
 /* b's greatest (-inf: none) and its first sample. */
@@ -400,10 +413,7 @@ __attribute__((target("avx2,fma"))) long vlr_mip_cells(const vlr_scan *sc, long 
             place8 pl;
             long s = s0 + 8 * g;
             place_samples(sc, s, &pl);
-            __m256i c = cells8(sc, pl.off);
-            c = _mm256_and_si256(c, _mm256_castps_si256(live8(lanes_left(s, n))));
-            ACROSS8(max, c);
-            gmax[g] = _mm256_cvtsi256_si32(c);
+            gmax[g] = cells_max8(sc, pl.off, lanes_left(s, n));
             off[g] = pl.off;
             memcpy(t[g], pl.t, sizeof t[g]);
         }
