@@ -106,11 +106,10 @@
  * made once for fray_narrow and fshade_init (no faster); the colours of
  * a ray's inner samples made eight at a time across its calls of eight,
  * the lanes packed in registers (no faster; 20% slower where the shading
- * was not inlined); vlr_dvr8's reconstruction forced
- * inline (DVR 2.5%, MIP 4.5% slower); the gradient's row offsets kept
- * with the object instead of made each call (no faster); a lone object's
- * batches of rays run across a row of blocks, four blocks' rays at a
- * time instead of one's (no faster); the
+ * was not inlined); the gradient's row offsets kept with the object
+ * instead of made each call (no faster); a lone object's batches of rays
+ * run across a row of blocks, four blocks' rays at a time instead of
+ * one's (no faster); the
  * view map's cells of 2 at 512^2 (as fast on two threads, 1% faster on
  * one).  The MIP bound
  * per cell above would drop 30% of the sixteen-sample runs the march

@@ -195,14 +195,6 @@ values_placed(const vlr_scan *sc, long k, place8 *pl, int back)
     return placed_values(sc, pl, back);
 }
 
-/* The DVR's, its rows kept for the gradient; out of line (inlined into
- * vlr_dvr8, DVR 256^2 took 0.5% longer). */
-__attribute__((target("avx2,fma"), noinline)) static __m256 values_at(const vlr_scan *sc, long k,
-                                                                    place8 *pl)
-{
-    return values_placed(sc, k, pl, 1);
-}
-
 __attribute__((target("avx2,fma"))) static __m256 values(const vlr_scan *sc, long k)
 {
     place8 pl;
@@ -555,7 +547,7 @@ DVR8 static inline __m256 blend_ps(__m256 a, __m256 d, __m256 b, __m256 c, const
 
 /* The gradient of eight inner samples placed at pl (first voxels off):
  * the rows and differences of grad_row and grad_diff, eight lanes wide,
- * in float.  The cell's own rows are pl's (values_at's): a lane whose off
+ * in float.  The cell's own rows are pl's (its values'): a lane whose off
  * is not its own (shade8's lanes of weight 0) mixes the two, finite and
  * left out. */
 DVR8 static void gradient8(const vlr_scan *sc, const place8 *pl, __m256i off, __m256 grad[3])
@@ -660,7 +652,9 @@ DVR8 int vlr_dvr8(const vlr_f8 *o, const vlr_f8ray *ry, const vlr_scan *sc, long
                   float rgb[3], float *acc, float kk[8], unsigned *edge)
 {
     place8 pl;
-    __m256 v = values_at(sc, k, &pl), op = opacity8(o, v);
+    /* (the values made out of line, as was faster when gathers read
+     * them: DVR 512^2 on two threads 1-2% slower) */
+    __m256 v = values_placed(sc, k, &pl, 1), op = opacity8(o, v);
     __m256 live = live8(valid);
     unsigned vis = (unsigned)_mm256_movemask_ps(
         _mm256_and_ps(_mm256_cmp_ps(op, _mm256_setzero_ps(), _CMP_GT_OQ), live));
