@@ -12,7 +12,7 @@
  * loaded one by one (words8, words4), not by the AVX2 gathers: on AMD
  * Zen those are microcoded, 14 cycles for eight against 6, and Intel's
  * microcode against Gather Data Sampling slowed them too (MIP 512^2 one
- * thread 27.9 -> 26.2 ms, DVR 11.0 -> 10.65 ms; two threads 8% and 3%).
+ * thread 28.3 -> 25.7 ms, DVR 10.46 -> 10.06 ms: docs/decisions.md).
  * Compiled for AVX2 through function attributes; fast.c calls these only
  * when vlr_simd_ok() says the processor has it.
  *
@@ -552,7 +552,7 @@ DVR8 static inline __m256 blend_ps(__m256 a, __m256 d, __m256 b, __m256 c, const
  * left out. */
 DVR8 static void gradient8(const vlr_scan *sc, const place8 *pl, __m256i off, __m256 grad[3])
 {
-    static const int other[8] = {0, 3, 4, 7, 8, 9, 10, 11};   /* the cell's own four: trilinear8's */
+    static const int other[8] = {0, 3, 4, 7, 8, 9, 10, 11};   /* not the cell's own: trilinear8's */
     __m256i g[12], h[8];
     int d[8];
     for (int r = 0; r < 8; r++)
