@@ -327,6 +327,7 @@ static void mip_cells_setup(vlr_fast *fa)
     sc->cm = pf->cellmax;
     sc->ub = fa->ub;
     sc->ivb = (float)(1 / pf->vb);
+    sc->wide = vlr_avx512_ok();
     sc->tvis = -1;
     for (int i = 0; i < 256; i++) {
         double b = pf->va + pf->vb * i + fa->delta;

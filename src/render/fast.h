@@ -79,6 +79,7 @@ typedef struct vlr_scan {
     const float *ub;              /* its bounds (vlr_fast ub); cm NULL: none */
     float ivb;                    /* 1 / vb */
     int tvis;                     /* cells of a maximum <= tvis hold no visible sample */
+    int wide;                     /* vlr_mip_cells takes its AVX-512 copy (vlr_avx512_ok) */
 } vlr_scan;
 
 /* Where rays parallel to an orthographic view may find visible samples
@@ -291,5 +292,7 @@ long vlr_walk_clear(const vlr_fast *fa, const fray *fr, long k);
 
 /* Whether this processor runs the scan and the shading (AVX2 and FMA). */
 int vlr_simd_ok(void);
+/* Whether it also has AVX-512 (F and VL), for vlr_mip_cells' wide copy. */
+int vlr_avx512_ok(void);
 
 #endif

@@ -14,7 +14,8 @@
  * microcode against Gather Data Sampling slowed them too (MIP 512^2 one
  * thread 28.3 -> 25.7 ms, DVR 10.46 -> 10.06 ms: docs/decisions.md).
  * Compiled for AVX2 through function attributes; fast.c calls these only
- * when vlr_simd_ok() says the processor has it.
+ * when vlr_simd_ok() says the processor has it (and vlr_mip_cells' copy
+ * for AVX-512's registers where vlr_avx512_ok() says it has that).
  *
  * vlr_shade4 is fast.c's colour_lean for four samples, in double, each
  * lane doing the scalar code's operations in its order.  Both files are
@@ -54,6 +55,14 @@ int vlr_simd_ok(void)
     static int ok = -1;
     if (ok < 0)
         ok = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    return ok;
+}
+
+int vlr_avx512_ok(void)
+{
+    static int ok = -1;
+    if (ok < 0)
+        ok = vlr_simd_ok() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
     return ok;
 }
 
@@ -391,8 +400,8 @@ __attribute__((target("avx2,fma"))) static float mip_first(const mip_best *b, lo
  * slower, for fewer groups evaluated); evaluating the chunk's group of
  * the greatest bound first, 20% slower; the groups to evaluate listed
  * first, without a branch, 4% slower. */
-__attribute__((target("avx2,fma"))) long vlr_mip_cells(const vlr_scan *sc, long k, long n,
-                                                       long seed, float *fv)
+static inline __attribute__((always_inline, target("avx2,fma"))) long
+mip_cells(const vlr_scan *sc, long k, long n, long seed, float *fv)
 {
     mip_best in_order = {_mm256_set1_ps(-INFINITY), _mm256_set1_epi32(-1)}, first = in_order;
     int T = sc->tvis, gs = seed >= k && seed < k + 8 * MIP_CHUNK ? (int)((seed - k) / 8) : -1;
@@ -434,6 +443,28 @@ __attribute__((target("avx2,fma"))) long vlr_mip_cells(const vlr_scan *sc, long 
         return -1;
     *fv = top;
     return at;
+}
+
+/* vlr_mip_cells made twice: for AVX2, and where there is AVX-512 for its
+ * 32 vector registers, which hold what AVX2's sixteen spill (a third
+ * fewer stack accesses; the intrinsics are AVX2's, so the arithmetic is
+ * the same): MIP 512^2 one thread 26.1 -> 25.0 ms, two threads 13.7 ->
+ * 13.2 ms.  (The same for vlr_dvr8: no faster.) */
+__attribute__((target("avx2,fma"))) static long mip_cells_avx2(const vlr_scan *sc, long k, long n,
+                                                               long seed, float *fv)
+{
+    return mip_cells(sc, k, n, seed, fv);
+}
+
+__attribute__((target("avx2,fma,avx512f,avx512vl"))) static long
+mip_cells_avx512(const vlr_scan *sc, long k, long n, long seed, float *fv)
+{
+    return mip_cells(sc, k, n, seed, fv);
+}
+
+long vlr_mip_cells(const vlr_scan *sc, long k, long n, long seed, float *fv)
+{
+    return sc->wide ? mip_cells_avx512(sc, k, n, seed, fv) : mip_cells_avx2(sc, k, n, seed, fv);
 }
 #undef ACROSS8
 
@@ -1056,6 +1087,7 @@ SHADE4 void vlr_shade4(const vlr_ctx *c, const vlr_obj *ob, const double amb[3],
 #else
 
 int vlr_simd_ok(void) { return 0; }
+int vlr_avx512_ok(void) { return 0; }
 unsigned vlr_scan8_min(const vlr_scan *sc, long k, int valid, float min, float delta)
 {
     (void)sc, (void)k, (void)valid, (void)min, (void)delta;

@@ -378,7 +378,8 @@ static long mip_every(const vlr_scan *sc, long k, long n, float *fv)
  * visible (else none, or one not visible), on lines of every direction
  * and step through and around the volume, and along the axes through
  * the voxels' centres, where samples of one value are common (the first
- * of them is the pick).  The cells' maxima against their definition, and
+ * of them is the pick), by its AVX2 copy and its AVX-512 one where the
+ * processor has it.  The cells' maxima against their definition, and
  * the maxima it skips as holding no visible sample against the opacity. */
 static void mip_check(const vlr_obj *ob)
 {
@@ -432,17 +433,20 @@ static void mip_check(const vlr_obj *ob)
         int vis = pick >= 0 && vlp_fast_node(pf, pf->field[0], fv) > 0;
         visible += vis;
         long seeds[] = {-1, pick, pick - 3, pick + 5, k + line % (n - k), n - 1};
-        for (int q = 0; q < 6; q++) {
+        for (int q = 0; q < 6; q++)
             if (seeds[q] < k || seeds[q] >= n)
                 seeds[q] = -1;
-            fc = -INFINITY;
-            long got = vlr_mip_cells(&sc, k, n, seeds[q], &fc);
-            if (vis && (got != pick || memcmp(&fc, &fv, sizeof fv)))
-                fail_msg("line %d, seed %ld: pick %ld (%.9g) by the cells, %ld (%.9g) by all",
-                         line, seeds[q], got, fc, pick, fv);
-            if (!vis && got >= 0)
-                assert_false(vlp_fast_node(pf, pf->field[0], fc) > 0);
-        }
+        /* both copies (AVX2, AVX-512), where the processor has both */
+        for (sc.wide = 0; sc.wide <= vlr_avx512_ok(); sc.wide++)
+            for (int q = 0; q < 6; q++) {
+                fc = -INFINITY;
+                long got = vlr_mip_cells(&sc, k, n, seeds[q], &fc);
+                if (vis && (got != pick || memcmp(&fc, &fv, sizeof fv)))
+                    fail_msg("line %d, seed %ld, wide %d: pick %ld (%.9g) by the cells, %ld (%.9g) by all",
+                             line, seeds[q], sc.wide, got, fc, pick, fv);
+                if (!vis && got >= 0)
+                    assert_false(vlp_fast_node(pf, pf->field[0], fc) > 0);
+            }
         if (vis) {   /* another sample of the pick's value after it */
             float v;
             for (long s = pick + 1; s < n; s++)
