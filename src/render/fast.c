@@ -1382,8 +1382,9 @@ static int dvr8_run(fdvr *p, long s, int valid)
 }
 
 /* The float DVR's march from sample k: eight samples a call, each eight
- * starting past the transparent blocks (the leap table) its first sample
- * lies in.  No block walk: the view map has started the ray near its
+ * (but those after eight that found something visible) starting past the
+ * transparent blocks (the leap table) its first sample lies in.  No block
+ * walk: the view map has started the ray near its
  * first visible sample, and a lean object's ray is soon opaque (DVR
  * 512^2: 20M fewer instructions than walking every block).  The map
  * starts it at the first unit any line near it meets, though: the
@@ -1401,22 +1402,28 @@ static void dvr8_march(fdvr *p, long k)
     dvr8_ray(p);
     /* a cell that is not clear lies in a block that is not transparent
      * (its bound takes the cell's voxels): no leap from the walk's end */
-    int walked = f->clear != NULL;
-    if (walked)
+    int no_leap = f->clear != NULL;
+    if (no_leap)
         k = vlr_walk_clear(fa, fr, k);
-    for (; k < fr->n; walked = 0) {
+    for (; k < fr->n;) {
         int b[3], r = 0;
-        if (!walked) {
+        if (!no_leap) {
             block_at(fa, fr, k, b);
             r = f->leap[block_index(f, b)];
         }
         if (r) {
             k = leave_cube(fa, fr, k, b, r);
+            no_leap = 0;
             continue;
         }
         int valid = fr->n - k < 8 ? (int)(fr->n - k) : 8;
+        float acc = p->acc;
         if (dvr8_run(p, k, valid))
             return;
+        /* eight that found something visible: the next eight are not
+         * looked up either, as they seldom lie in a transparent block
+         * (DVR 512^2 1% faster, the same bytes) */
+        no_leap = p->acc > acc;
         k += valid;
     }
 }
