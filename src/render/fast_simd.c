@@ -323,13 +323,13 @@ static int lanes_left(long s, long n)
     return n - s < 8 ? (int)(n - s) : 8;
 }
 
-/* The greatest (op max) or least (min) of eight, in every lane. */
-#define ACROSS8(op, x)                                                                         \
-    do {                                                                                       \
-        x = _mm256_##op##_epi32(x, _mm256_permute2x128_si256(x, x, 1));                        \
-        x = _mm256_##op##_epi32(x, _mm256_shuffle_epi32(x, _MM_SHUFFLE(1, 0, 3, 2)));          \
-        x = _mm256_##op##_epi32(x, _mm256_shuffle_epi32(x, _MM_SHUFFLE(2, 3, 0, 1)));          \
-    } while (0)
+/* The least of eight, in every lane. */
+__attribute__((target("avx2,fma"))) static __m256i least8(__m256i x)
+{
+    x = _mm256_min_epi32(x, _mm256_permute2x128_si256(x, x, 1));
+    x = _mm256_min_epi32(x, _mm256_shuffle_epi32(x, _MM_SHUFFLE(1, 0, 3, 2)));
+    return _mm256_min_epi32(x, _mm256_shuffle_epi32(x, _MM_SHUFFLE(2, 3, 0, 1)));
+}
 
 /* The greatest so far, lane by lane, and each one's sample: a lane's
  * first of its greatest, so that the first of the lanes' greatest is the
@@ -384,8 +384,7 @@ __attribute__((target("avx2,fma"))) static float mip_first(const mip_best *b, lo
     __m256 m = hmax8(b->v);
     __m256i first = _mm256_blendv_epi8(_mm256_set1_epi32(INT32_MAX), b->at,
                                        _mm256_castps_si256(_mm256_cmp_ps(b->v, m, _CMP_EQ_OQ)));
-    ACROSS8(min, first);
-    *at = _mm256_cvtsi256_si32(first);
+    *at = _mm256_cvtsi256_si32(least8(first));
     return _mm256_cvtss_f32(m);
 }
 
@@ -466,7 +465,6 @@ long vlr_mip_cells(const vlr_scan *sc, long k, long n, long seed, float *fv)
 {
     return sc->wide ? mip_cells_avx512(sc, k, n, seed, fv) : mip_cells_avx2(sc, k, n, seed, fv);
 }
-#undef ACROSS8
 
 __attribute__((target("avx2,fma"))) unsigned vlr_scan8_out(const vlr_scan *sc, long k, int valid,
                                                            float lo, float hi)
