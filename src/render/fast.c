@@ -1384,9 +1384,9 @@ static int dvr8_run(fdvr *p, long s, int valid)
 /* The float DVR's march from sample k: eight samples a call, each eight
  * (but those after eight that found something visible) starting past the
  * transparent blocks (the leap table) its first sample lies in.  No block
- * walk: the view map has started the ray near its
- * first visible sample, and a lean object's ray is soon opaque (DVR
- * 512^2: 20M fewer instructions than walking every block).  The map
+ * walk: the view map has started the ray near its first visible sample,
+ * and a lean object's ray is soon opaque (DVR 512^2: 20M fewer
+ * instructions than walking every block).  The map
  * starts it at the first unit any line near it meets, though: the
  * samples up to the ray's first cell that is not clear are passed over
  * first, where a call of eight found nothing visible about once a ray
