@@ -273,18 +273,30 @@ static inline __attribute__((always_inline)) int line_lean(vlp_sample *s, const 
     const vlp_analysis *an = o->an;
     const vlp_op *ops = o->ops;
     const int *list = an->first_ops.op, n = an->first_ops.n;
-    const vlp_op *fn = fn_maps ? &ops[list[0]] : NULL;
     int hit = 0;
     long k;
     vla_thread saved;
     vlvector p;
+    /* fn_maps: the function's terms, and a lone transfer function's, as
+     * locals, which the function cannot change: read from the ops again
+     * after each call, as they must be, they held up the sample's opacity
+     * (Figure 8.3 1198 -> 1002 ms a frame) */
+    void (*fn)(vlvector p, void *misc) = NULL;
+    void *misc = NULL;
+    vld_filter filter = {0};
+    const vls_mapping *map = NULL;
+    int map_fields = 0, map_j = 0, map_src = 0;
     sample_init(s, o);
     memcpy(&saved, &vla_tls, sizeof saved);
     vla_tls.place = VLA_FIELDFN;
     vla_tls.sample = s;
     if (fn_maps) {
+        const vlp_op *f = &ops[list[0]], *m = &ops[list[n - 1]];
+        fn = f->fn, misc = f->misc, filter = f->filter;
+        if (n == 2)
+            map = m->map, map_fields = m->fields, map_j = m->j, map_src = m->src;
         s->pc = list[0];
-        s->allowed = fn->fields;
+        s->allowed = f->fields;
         s->fnp = p;
     }
     for (k = *i;; k++) {
@@ -300,12 +312,16 @@ static inline __attribute__((always_inline)) int line_lean(vlp_sample *s, const 
         s->kid_valid = 0;
         if (fn_maps) {
             vl_v3_copy(p, s->p);
-            s->filter = fn->filter;
-            fn->fn(p, fn->misc);
+            s->filter = filter;
+            fn(p, misc);
             vla_tls.error = saved.error;
-            for (int j = 1; j < n; j++) {
-                const vlp_op *op = &ops[list[j]];
-                vlp_set(s, op->fields, vlp_map_value(op->map, op->j, s->f[op->src]));
+            if (map) {
+                vlp_set(s, map_fields, vlp_map_value(map, map_j, s->f[map_src]));
+            } else {
+                for (int j = 1; j < n; j++) {
+                    const vlp_op *op = &ops[list[j]];
+                    vlp_set(s, op->fields, vlp_map_value(op->map, op->j, s->f[op->src]));
+                }
             }
         } else {
             for (int j = 0; j < n; j++) {
