@@ -340,14 +340,18 @@ typedef struct mip_best {
 } mip_best;
 
 /* The group of eight from sample s (of samples up to n - 1), placed at
- * off and t, into b. */
+ * off and t, into b.  Its values are finite (uint8 data, the cells'
+ * path's), so only lanes past the ray's end are made -inf (live_only's
+ * test of every lane: MIP 512^2 2% slower). */
 __attribute__((target("avx2,fma"))) static inline __attribute__((always_inline)) void
 mip_group(const vlr_scan *sc, __m256i off, const __m256 t[3], long s, long n, mip_best *b)
 {
     place8 pl;
     pl.off = off;
     memcpy(pl.t, t, sizeof pl.t);
-    __m256 v = live_only(placed_values(sc, &pl, 0), lanes_left(s, n));
+    __m256 v = placed_values(sc, &pl, 0);
+    if (n - s < 8)
+        v = _mm256_blendv_ps(_mm256_set1_ps(-INFINITY), v, live8((int)(n - s)));
     __m256 above = _mm256_cmp_ps(v, b->v, _CMP_GT_OQ);
     __m256i at = _mm256_add_epi32(_mm256_set1_epi32((int)s),
                                   _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
