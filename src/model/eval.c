@@ -238,20 +238,6 @@ int vlp_eval_world(vlp_sample *s, const vls_object *o, const double x[3], int ne
 
 static inline __attribute__((always_inline)) void call_function(vlp_sample *s, const vlp_op *op);
 
-/* Whether the ops of list are one field function and then transfer
- * functions only (the usual implicit surface: F by a function, O a table
- * of F), which eval_line_lean runs with the function's context set once
- * a line. */
-static int function_then_maps(const vlp_op *ops, const vlp_oplist *l)
-{
-    if (l->n < 1 || ops[l->op[0]].kind != VLP_FUNCTION)
-        return 0;
-    for (int j = 1; j < l->n; j++)
-        if (ops[l->op[j]].kind != VLP_MAP)
-            return 0;
-    return 1;
-}
-
 /* vlp_eval_line for an object only scaled and moved and not deformed:
  * the loop of eval_world less what does not change along the line.  The
  * callback context (place and sample) is set once for the line instead of
@@ -262,7 +248,7 @@ static int function_then_maps(const vlp_op *ops, const vlp_oplist *l)
  * its ops may change, and a field function's p and mask are forgotten
  * when it returns, as exec_function gives back its caller's.
  * Figure 8.3, one thread: 1448 -> 1244 ms a frame.  With fn_maps (the ops
- * one field function and then transfer functions: function_then_maps),
+ * one field function and then transfer functions: the analysis's),
  * the function's mask, p and op index are set once for the line, as no
  * other op reads them, and the ops are not dispatched at each sample
  * (its filter is set at each call: the function may change it):
@@ -291,10 +277,12 @@ static inline __attribute__((always_inline)) int line_lean(vlp_sample *s, const 
     vla_tls.place = VLA_FIELDFN;
     vla_tls.sample = s;
     if (fn_maps) {
-        const vlp_op *f = &ops[list[0]], *m = &ops[list[n - 1]];
+        const vlp_op *f = &ops[list[0]];
         fn = f->fn, misc = f->misc, filter = f->filter;
-        if (n == 2)
+        if (n == 2) {
+            const vlp_op *m = &ops[list[1]];
             map = m->map, map_fields = m->fields, map_j = m->j, map_src = m->src;
+        }
         s->pc = list[0];
         s->allowed = f->fields;
         s->fnp = p;
@@ -352,7 +340,7 @@ static inline __attribute__((always_inline)) int line_lean(vlp_sample *s, const 
 
 static int eval_line_lean(vlp_sample *s, const vls_object *o, const vlp_line *ln, long *i)
 {
-    if (function_then_maps(o->ops, &o->an->first_ops))
+    if (o->an->fn_maps)
         return line_lean(s, o, ln, i, 1);
     return line_lean(s, o, ln, i, 0);
 }

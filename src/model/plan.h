@@ -38,6 +38,10 @@ typedef struct vlp_analysis {
     int cont;                         /* rest may continue from first's state */
     vlp_oplist first_ops;             /* first */
     vlp_oplist more_ops;              /* rest less first (with cont) */
+    int fn_maps;                      /* first is one field function and then transfer
+                                         functions only (the usual implicit surface: F by
+                                         a function, O a table of F), which eval.c's line
+                                         runs with the function's context set once */
     int n_prefix;
     vlp_prefix *prefix;               /* one per vlEstimateNormal op, by end */
     int *store;                       /* the lists' memory */

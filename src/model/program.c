@@ -141,6 +141,10 @@ int vlp_analyse(vls_object *o)
         vlp_analysis_free(an);
         return 0;
     }
+    const vlp_oplist *l = &an->first_ops;
+    an->fn_maps = l->n >= 1 && o->ops[l->op[0]].kind == VLP_FUNCTION;
+    for (int j = 1; j < l->n; j++)
+        an->fn_maps &= o->ops[l->op[j]].kind == VLP_MAP;
     an->fast = vlp_fast_build(o);
     o->an = an;
     return 1;
