@@ -109,11 +109,10 @@
  * was not inlined); the gradient's row offsets kept with the object
  * instead of made each call (no faster); a lone object's batches of rays
  * run across a row of blocks, four blocks' rays at a time instead of
- * one's (no faster); the
- * view map's cells of 2 at 512^2 (as fast on two threads, 1% faster on
- * one).  The MIP bound
- * per cell above would drop 30% of the sixteen-sample runs the march
- * scans at 512^2, 38% of the scans of eight.)
+ * one's (no faster); the view map's cells of 2 at 512^2 (as fast on two
+ * threads, 1% faster on one).  The MIP bound per cell above would drop
+ * 30% of the sixteen-sample runs the march scans at 512^2, 38% of the
+ * scans of eight.)
  *
  * Which objects: DVR objects without refraction, without reflection (no
  * VL_REFLECTOBJECTS, or a specular coefficient that is never > 0) and

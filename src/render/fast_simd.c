@@ -23,9 +23,9 @@
  * and add are fused on either side, and on x86-64, whose doubles are SSE2
  * (not x87's wider registers): the lanes' results are then the scalar
  * results bit for bit (tests/perf compares the images, bytes and floats,
- * with VL_NOFAST=simd).  Its twelve rows of loads read, for each sample, the 32
- * voxels of the gradient as rows of four bytes starting a voxel before
- * the cell along x.
+ * with VL_NOFAST=simd).  Its twelve rows of loads read, for each sample,
+ * the 32 voxels of the gradient as rows of four bytes starting a voxel
+ * before the cell along x.
  *
  * vlr_dvr8 is the same lean DVR in float for eight consecutive samples:
  * their values and opacities (the transfer function's pieces), their
@@ -402,7 +402,7 @@ __attribute__((target("avx2,fma"))) static float mip_first(const mip_best *b, lo
  * evaluated, the branches on it waited for the evaluation (MIP 512^2 9%
  * slower, for fewer groups evaluated); evaluating the chunk's group of
  * the greatest bound first, 20% slower; the groups to evaluate listed
- * first, without a branch, 4% slower. */
+ * first, without a branch, 1-4% slower (more: docs/decisions.md). */
 static inline __attribute__((always_inline, target("avx2,fma"))) long
 mip_cells(const vlr_scan *sc, long k, long n, long seed, float *fv)
 {
