@@ -514,7 +514,7 @@ static const gdiff grad_diff[3][4][2] = {
 /* Per axis, the two axes its rows are blended across: outer, inner. */
 static const unsigned char grad_blend[3][2] = {{2, 1}, {2, 0}, {1, 0}};
 
-/* grad[a] from the gathered rows g and the weights u = 1 - t and t, of
+/* grad[a] from the loaded rows g and the weights u = 1 - t and t, of
  * vector type V, with the width's DIFF (two bytes' difference), ROW and
  * BLEND: the one loop over the tables, unrolled, for both widths. */
 #define GRADIENT_OF_ROWS(V, g, u, t, grad, DIFF, ROW, BLEND)                                 \
